@@ -1,0 +1,506 @@
+//! The flight's physics, assembled from a problem: environment, vehicle, the discrete
+//! configuration of a flight phase, and the right-hand side of the equations of motion under it.
+
+use crate::aero::dynamic_pressure_pa;
+use crate::atmosphere::{Atmosphere, AtmosphereModel, AtmosphereState};
+use crate::dynamics::cartesian::{self, CartesianState};
+use crate::dynamics::frames::{self, LocalHorizon, PlanetFixed};
+use crate::dynamics::spherical::{self, SphericalState, WindAxisForce};
+use crate::earth::{self, EarthShape, ROTATION_RATE_RAD_S, STANDARD_GRAVITY_M_S2};
+use crate::gravity::{Gravity, MU_EARTH_M3_S2};
+use crate::orbit;
+use crate::problem::{self, Problem};
+use crate::vehicle::{Pointing, Vehicle};
+use nalgebra::{Matrix3, Vector3};
+
+/// The environment of a flight.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    /// Zonal gravity.
+    pub gravity: Gravity,
+    /// The air.
+    pub atmosphere: AtmosphereModel,
+    /// The surface altitude is measured from.
+    pub shape: EarthShape,
+    /// Earth rotation rate used by the dynamics, rad/s (0 when rotation is off).
+    pub omega_rad_s: f64,
+}
+
+impl Environment {
+    /// The air at `altitude_m`.
+    #[inline]
+    pub fn atmosphere_at(&self, altitude_m: f64) -> AtmosphereState {
+        self.atmosphere.at(altitude_m)
+    }
+}
+
+/// Orientation of the frames at the epoch.
+#[derive(Debug, Clone, Copy)]
+pub struct Frames {
+    /// Epoch as a Julian date (UTC).
+    pub epoch_jd: f64,
+    /// Earth rotation angle at the epoch (GMST), rad.
+    pub theta0_rad: f64,
+    /// J2000 to mean-of-date precession matrix.
+    pub precession: Matrix3<f64>,
+}
+
+/// Everything fixed over a flight.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Environment.
+    pub env: Environment,
+    /// Vehicle.
+    pub vehicle: Vehicle,
+    /// Frames.
+    pub frames: Frames,
+    /// Rail length, m (0 without a launch).
+    pub rail_length_m: f64,
+    /// Reference point for downrange: (geocentric latitude, longitude, surface radius).
+    pub origin: (f64, f64, f64),
+}
+
+/// The discrete state of a flight phase: what is attached, what burns, what holds the direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Config {
+    /// Index of the lowest attached stage (`stages.len()`: the payload alone).
+    pub lowest: usize,
+    /// Ignition time of each burning engine, s (`None`: not burning).
+    pub ignited_at: Vec<Option<f64>>,
+    /// On the launch rail: direction held.
+    pub on_rail: bool,
+    /// The inertial thrust direction of an `inertial`-pointing lowest stage.
+    pub inertial_direction: Option<Vector3<f64>>,
+}
+
+/// What the forces are at one instant (for outputs and constraints).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Forces {
+    /// Non-gravitational specific force, local (east, north, up), m/s^2.
+    pub specific_force_enu: Vector3<f64>,
+    /// Mass flow, kg/s.
+    pub mass_flow_kg_s: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
+    /// Drag, N.
+    pub drag_n: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure, Pa.
+    pub dynamic_pressure_pa: f64,
+    /// Non-gravitational acceleration along the body axis over g0 (compression positive).
+    pub axial_load_g: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+}
+
+/// Why a problem cannot be turned into a model (things validation checks as well).
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("`{path}`: {message}")]
+pub struct ModelError {
+    /// Dotted path.
+    pub path: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+fn parse_epoch(path: &str, text: &str) -> Result<f64, ModelError> {
+    let t = chrono::DateTime::parse_from_rfc3339(text).map_err(|e| ModelError {
+        path: path.into(),
+        message: format!("\"{text}\" is not an RFC 3339 time: {e}"),
+    })?;
+    let unix = t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9;
+    Ok(frames::julian_date(unix))
+}
+
+impl Frames {
+    /// Frames at a Julian date.
+    pub fn at(epoch_jd: f64) -> Self {
+        Frames {
+            epoch_jd,
+            theta0_rad: frames::gmst_rad(epoch_jd),
+            precession: frames::precession_j2000_to_mod(epoch_jd),
+        }
+    }
+}
+
+impl Model {
+    /// The model of a (validated) problem, its first configuration and its initial state.
+    pub fn new(p: &Problem) -> Result<(Model, Config, SphericalState), ModelError> {
+        let env = &p.environment;
+        let environment = Environment {
+            gravity: Gravity::new(env.gravity, env.gravity_constants),
+            atmosphere: AtmosphereModel::new(env.atmosphere),
+            shape: env.earth_shape,
+            omega_rad_s: if env.earth_rotation {
+                ROTATION_RATE_RAD_S
+            } else {
+                0.0
+            },
+        };
+        let vehicle =
+            Vehicle::new(&p.vehicle).map_err(|(path, message)| ModelError { path, message })?;
+        let mass = vehicle.initial_mass_kg();
+        let n_engines = vehicle.engines.len();
+        let (epoch_jd, state, on_rail, rail) = match (&p.launch, &p.initial_state) {
+            (Some(l), _) => {
+                let jd = parse_epoch("launch.epoch_utc", &l.epoch_utc)?;
+                let (pf, rail) = launch_state(l);
+                (jd, pf, true, rail)
+            }
+            (None, Some(s)) => {
+                let jd = parse_epoch("initial_state.epoch_utc", &s.epoch_utc)?;
+                let frames = Frames::at(jd);
+                let pf =
+                    initial_planet_fixed(s, &frames, environment.omega_rad_s, environment.shape)
+                        .ok_or_else(|| ModelError {
+                            path: "initial_state".into(),
+                            message: "needs exactly one of `orbit` and `planet_fixed`".into(),
+                        })?;
+                (jd, pf, false, 0.0)
+            }
+            (None, None) => {
+                return Err(ModelError {
+                    path: "launch".into(),
+                    message: "needs `launch` or `initial_state`".into(),
+                })
+            }
+        };
+        let y0 = SphericalState::from([
+            state.radius_m,
+            state.latitude_rad,
+            state.longitude_rad,
+            state.speed_m_s,
+            state.flight_path_angle_rad,
+            state.heading_rad,
+            mass,
+            0.0,
+        ]);
+        let origin = (
+            state.latitude_rad,
+            state.longitude_rad,
+            environment.shape.radius_m(state.latitude_rad),
+        );
+        let model = Model {
+            env: environment,
+            vehicle,
+            frames: Frames::at(epoch_jd),
+            rail_length_m: rail,
+            origin,
+        };
+        let mut config = Config {
+            lowest: 0,
+            ignited_at: vec![None; n_engines],
+            on_rail,
+            inertial_direction: None,
+        };
+        config.inertial_direction = model.inertial_direction_for(&config, 0.0, &y0);
+        Ok((model, config, y0))
+    }
+
+    /// Earth rotation angle at `t_s` after the epoch, rad.
+    #[inline]
+    pub fn theta_rad(&self, t_s: f64) -> f64 {
+        self.frames.theta0_rad + self.env.omega_rad_s * t_s
+    }
+
+    /// Altitude of a spherical state, m.
+    #[inline]
+    pub fn altitude_m(&self, y: &SphericalState) -> f64 {
+        self.env
+            .shape
+            .altitude_m(y[spherical::R], y[spherical::LAT])
+    }
+
+    /// Rate of change of altitude, m/s: r' - R'(delta) delta'.
+    #[inline]
+    pub fn climb_rate_m_s(&self, y: &SphericalState) -> f64 {
+        let (sp, cp) = y[spherical::FPA].sin_cos();
+        let v = y[spherical::SPEED];
+        let delta_dot = v * cp * y[spherical::HEADING].cos() / y[spherical::R];
+        v * sp - self.env.shape.radius_slope_m_per_rad(y[spherical::LAT]) * delta_dot
+    }
+
+    /// The inertial thrust direction to hold when the lowest stage points `inertial`.
+    pub fn inertial_direction_for(
+        &self,
+        cfg: &Config,
+        t: f64,
+        y: &SphericalState,
+    ) -> Option<Vector3<f64>> {
+        match self.vehicle.stages.get(cfg.lowest)?.pointing {
+            Pointing::Inertial {
+                pitch_rad,
+                heading_rad,
+            } => {
+                let basis =
+                    LocalHorizon::new(y[spherical::LAT], y[spherical::LON] + self.theta_rad(t));
+                Some(basis.from_local(&frames::direction_enu(pitch_rad, heading_rad)))
+            }
+            _ => None,
+        }
+    }
+
+    /// Thrust, drag and mass flow at time `t` for a vehicle at geocentric (`r`, `delta`) and
+    /// longitude `lon` with relative velocity `v_rel_enu` and mass `m`.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn forces(
+        &self,
+        cfg: &Config,
+        t: f64,
+        r: f64,
+        delta: f64,
+        lon: f64,
+        v_rel_enu: &Vector3<f64>,
+        mass_kg: f64,
+    ) -> (Forces, AtmosphereState) {
+        let altitude = self.env.shape.altitude_m(r, delta);
+        let air = self.env.atmosphere.at(altitude);
+        let mut thrust = 0.0;
+        let mut mdot = 0.0;
+        for (mounted, ign) in self.vehicle.engines.iter().zip(&cfg.ignited_at) {
+            if let Some(t_ign) = ign {
+                let tau = (t - t_ign).clamp(0.0, mounted.engine.curve.burn_time_s());
+                thrust += mounted.engine.thrust_n(tau, air.pressure_pa);
+                mdot += mounted.engine.mass_flow_kg_s(tau);
+            }
+        }
+        let speed = v_rel_enu.norm();
+        let mach = if air.speed_of_sound_m_s > 0.0 {
+            speed / air.speed_of_sound_m_s
+        } else {
+            0.0
+        };
+        let q = dynamic_pressure_pa(air.density_kg_m3, speed);
+        let v = &self.vehicle;
+        let table = match v.stages.get(cfg.lowest) {
+            Some(s) if thrust > 0.0 => Some(s.cd_power_on),
+            Some(s) => Some(s.cd_power_off),
+            None => v
+                .payload_cd
+                .or_else(|| v.stages.last().map(|s| s.cd_power_off)),
+        };
+        let cd = table.map_or(0.0, |i| v.cd_tables[i].cd_at(mach)) * v.cd_scale;
+        let drag = q * v.reference_area_m2 * cd;
+        let u_v = if speed > 0.0 {
+            v_rel_enu / speed
+        } else {
+            Vector3::zeros()
+        };
+        // Body axis: the thrust direction (along the velocity when none is commanded).
+        let axis = match v.stages.get(cfg.lowest).map(|s| s.pointing) {
+            Some(Pointing::Local {
+                pitch_rad,
+                heading_rad,
+            }) => frames::direction_enu(pitch_rad, heading_rad),
+            Some(Pointing::Inertial { .. }) => match cfg.inertial_direction {
+                Some(d) => LocalHorizon::new(delta, lon + self.theta_rad(t)).to_local(&d),
+                None => u_v,
+            },
+            _ => {
+                if speed > 0.0 {
+                    u_v
+                } else {
+                    // At rest on the rail the thrust points along it: the state's direction.
+                    Vector3::zeros()
+                }
+            }
+        };
+        let f = (axis * thrust - u_v * drag) / mass_kg;
+        let forces = Forces {
+            specific_force_enu: f,
+            mass_flow_kg_s: mdot,
+            thrust_n: thrust,
+            drag_n: drag,
+            mach,
+            dynamic_pressure_pa: q,
+            axial_load_g: (thrust - drag * axis.dot(&u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
+            altitude_m: altitude,
+        };
+        (forces, air)
+    }
+
+    /// Derivative of the spherical state, with the forces behind it.
+    #[inline]
+    pub fn spherical_rhs(
+        &self,
+        cfg: &Config,
+        t: f64,
+        y: &SphericalState,
+    ) -> (SphericalState, Forces) {
+        let trig = spherical::Trig::of(y);
+        let (sp, cp) = trig.fpa;
+        let (sa, ca) = trig.heading;
+        let u_v = Vector3::new(cp * sa, cp * ca, sp);
+        let v = y[spherical::SPEED];
+        let (mut forces, _) = self.forces(
+            cfg,
+            t,
+            y[spherical::R],
+            y[spherical::LAT],
+            y[spherical::LON],
+            &(u_v * v),
+            y[spherical::MASS],
+        );
+        let wind = if v > 0.0 {
+            let f = forces.specific_force_enu;
+            WindAxisForce {
+                along_m_s2: f.dot(&u_v),
+                normal_m_s2: f.dot(&Vector3::new(-sp * sa, -sp * ca, cp)),
+                side_m_s2: f.dot(&Vector3::new(ca, -sa, 0.0)),
+            }
+        } else {
+            // At rest: the thrust acts along the rail (the held direction).
+            let along = forces.thrust_n / y[spherical::MASS];
+            forces.specific_force_enu = u_v * along;
+            forces.axial_load_g = along / STANDARD_GRAVITY_M_S2;
+            WindAxisForce {
+                along_m_s2: along,
+                ..Default::default()
+            }
+        };
+        let dy = spherical::derivatives_with_trig(
+            y,
+            trig,
+            &self.env.gravity,
+            self.env.omega_rad_s,
+            wind,
+            forces.mass_flow_kg_s,
+            cfg.on_rail,
+        );
+        (dy, forces)
+    }
+
+    /// Derivative of the inertial Cartesian state under the same forces (the twin formulation).
+    pub fn cartesian_rhs(&self, cfg: &Config, t: f64, y: &CartesianState) -> CartesianState {
+        let theta = self.theta_rad(t);
+        let c = frames::Cartesian {
+            position_m: Vector3::new(y[0], y[1], y[2]),
+            velocity_m_s: Vector3::new(y[3], y[4], y[5]),
+        };
+        let pf = frames::inertial_to_planet_fixed(&c, theta, self.env.omega_rad_s);
+        let basis_ecef = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad);
+        let v_enu = frames::direction_enu(pf.flight_path_angle_rad, pf.heading_rad) * pf.speed_m_s;
+        let (forces, _) = self.forces(
+            cfg,
+            t,
+            pf.radius_m,
+            pf.latitude_rad,
+            pf.longitude_rad,
+            &v_enu,
+            y[6],
+        );
+        let f_inertial = frames::rot_z(theta) * basis_ecef.from_local(&forces.specific_force_enu);
+        cartesian::derivatives(y, &self.env.gravity, &f_inertial, forces.mass_flow_kg_s)
+    }
+
+    /// The planet-fixed state of a spherical state vector.
+    pub fn planet_fixed(y: &SphericalState) -> PlanetFixed {
+        PlanetFixed {
+            radius_m: y[spherical::R],
+            latitude_rad: y[spherical::LAT],
+            longitude_rad: y[spherical::LON],
+            speed_m_s: y[spherical::SPEED],
+            flight_path_angle_rad: y[spherical::FPA],
+            heading_rad: y[spherical::HEADING],
+        }
+    }
+
+    /// The inertial state in the dynamics' (mean-of-date) frame at `t_s`.
+    pub fn inertial(&self, t_s: f64, y: &SphericalState) -> frames::Cartesian {
+        frames::planet_fixed_to_inertial(
+            &Self::planet_fixed(y),
+            self.theta_rad(t_s),
+            self.env.omega_rad_s,
+        )
+    }
+
+    /// The inertial state in J2000 axes at `t_s`: r_J2000 = P^T r_MOD.
+    pub fn j2000(&self, t_s: f64, y: &SphericalState) -> frames::Cartesian {
+        let c = self.inertial(t_s, y);
+        let pt = self.frames.precession.transpose();
+        frames::Cartesian {
+            position_m: pt * c.position_m,
+            velocity_m_s: pt * c.velocity_m_s,
+        }
+    }
+
+    /// Osculating elements in J2000 axes at `t_s`.
+    pub fn elements(&self, t_s: f64, y: &SphericalState) -> orbit::Elements {
+        let c = self.j2000(t_s, y);
+        orbit::elements_from_state(&c.position_m, &c.velocity_m_s, self.env.gravity.mu_m3_s2)
+    }
+
+    /// Ground distance from the origin along the great circle on the origin's surface radius, m.
+    pub fn downrange_m(&self, y: &SphericalState) -> f64 {
+        let (d0, l0, r0) = self.origin;
+        let (d1, l1) = (y[spherical::LAT], y[spherical::LON]);
+        let h =
+            ((d1 - d0) / 2.0).sin().powi(2) + d0.cos() * d1.cos() * ((l1 - l0) / 2.0).sin().powi(2);
+        2.0 * r0 * h.sqrt().min(1.0).asin()
+    }
+}
+
+/// The state at the top of the launcher: geodetic site to geocentric, and the launcher's elevation
+/// and azimuth in the geodetic horizon to the geocentric flight-path angle and heading
+/// (models.md §3.2: the plumb line leans by phi_gd - delta toward the equator).
+fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64) {
+    let lat_gd = l.latitude_deg.to_radians();
+    let g = earth::geodetic_to_geocentric(lat_gd, l.longitude_deg.to_radians(), l.altitude_m);
+    let tilt = earth::vertical_deflection_rad(lat_gd, g.latitude_rad);
+    let d = frames::direction_enu(l.elevation_deg.to_radians(), l.azimuth_deg.to_radians());
+    let (st, ct) = tilt.sin_cos();
+    let geocentric = Vector3::new(d.x, d.y * ct + d.z * st, -d.y * st + d.z * ct);
+    let (phi, a) = frames::angles_of_enu(&geocentric);
+    (
+        PlanetFixed {
+            radius_m: g.radius_m,
+            latitude_rad: g.latitude_rad,
+            longitude_rad: g.longitude_rad,
+            speed_m_s: 0.0,
+            flight_path_angle_rad: phi,
+            heading_rad: a,
+        },
+        l.rail_length_m,
+    )
+}
+
+/// A given starting state as planet-fixed spherical coordinates.
+fn initial_planet_fixed(
+    s: &problem::InitialState,
+    f: &Frames,
+    omega: f64,
+    shape: EarthShape,
+) -> Option<PlanetFixed> {
+    match (&s.orbit, &s.planet_fixed) {
+        (Some(o), None) => {
+            let el = orbit::Elements {
+                semi_major_axis_m: o.semi_major_axis_m,
+                eccentricity: o.eccentricity,
+                inclination_rad: o.inclination_deg.to_radians(),
+                raan_rad: o.raan_deg.to_radians(),
+                arg_perigee_rad: o.arg_perigee_deg.to_radians(),
+                true_anomaly_rad: o.true_anomaly_deg.to_radians(),
+            };
+            let (r, v) = orbit::state_from_elements(&el, MU_EARTH_M3_S2);
+            let c = frames::Cartesian {
+                position_m: f.precession * r,
+                velocity_m_s: f.precession * v,
+            };
+            Some(frames::inertial_to_planet_fixed(&c, f.theta0_rad, omega))
+        }
+        (None, Some(p)) => {
+            let delta = p.latitude_deg.to_radians();
+            Some(PlanetFixed {
+                radius_m: shape.radius_m(delta) + p.altitude_m,
+                latitude_rad: delta,
+                longitude_rad: p.longitude_deg.to_radians(),
+                speed_m_s: p.speed_m_s,
+                flight_path_angle_rad: p.flight_path_angle_deg.to_radians(),
+                heading_rad: p.azimuth_deg.to_radians(),
+            })
+        }
+        _ => None,
+    }
+}

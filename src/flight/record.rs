@@ -1,0 +1,243 @@
+//! What a flight leaves behind: samples on the output grid and at events, the running maxima of
+//! dynamic pressure, Mach number and axial load (refined inside each step), and the lowest altitude.
+
+use super::model::{Config, Forces, Model};
+use crate::dynamics::spherical::{self, SphericalState};
+use crate::integrate::{Dense, StepObserver};
+use serde::Serialize;
+
+/// One row of `trajectory.csv`.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Sample {
+    /// Time from the start, s.
+    pub time_s: f64,
+    /// Geocentric radius, m.
+    pub radius_m: f64,
+    /// Altitude above the surface, m.
+    pub altitude_m: f64,
+    /// Geocentric latitude, deg.
+    pub latitude_deg: f64,
+    /// Longitude, deg.
+    pub longitude_deg: f64,
+    /// Ground distance from the start, m.
+    pub downrange_m: f64,
+    /// Speed relative to the Earth, m/s.
+    pub speed_m_s: f64,
+    /// Flight-path angle, deg.
+    pub flight_path_angle_deg: f64,
+    /// Heading, deg.
+    pub azimuth_deg: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Thrust, N.
+    pub thrust_n: f64,
+    /// Drag, N.
+    pub drag_n: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure, Pa.
+    pub dynamic_pressure_pa: f64,
+    /// Axial load, g.
+    pub axial_load_g: f64,
+    /// Magnitude of the non-gravitational acceleration, m/s^2.
+    pub acceleration_m_s2: f64,
+    /// Lowest attached stage, from 1 (0: the payload alone).
+    pub stage: usize,
+    /// Ambient pressure, Pa.
+    pub pressure_pa: f64,
+    /// Ambient temperature, K.
+    pub temperature_k: f64,
+    /// Ambient density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_m_s: f64,
+}
+
+/// The largest value of a quantity and where it happened.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Peak {
+    /// The value.
+    pub value: f64,
+    /// Time, s.
+    pub time_s: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+}
+
+impl Default for Peak {
+    fn default() -> Self {
+        Peak {
+            value: f64::NEG_INFINITY,
+            time_s: 0.0,
+            altitude_m: 0.0,
+        }
+    }
+}
+
+impl Peak {
+    fn offer(&mut self, value: f64, t: f64, altitude: f64) {
+        if value > self.value {
+            *self = Peak {
+                value,
+                time_s: t,
+                altitude_m: altitude,
+            };
+        }
+    }
+}
+
+/// Running records over the whole flight.
+#[derive(Debug, Clone, Default)]
+pub struct Tracker {
+    /// Rows, when recording.
+    pub samples: Vec<Sample>,
+    /// Whether to record rows.
+    pub record: bool,
+    /// Output interval, s.
+    pub interval_s: f64,
+    /// Index of the next grid time (k * interval), so the grid does not drift.
+    pub next_sample: u64,
+    /// Largest dynamic pressure up to the first apogee (the ascent), Pa.
+    pub max_q: Peak,
+    /// Largest Mach number up to the first apogee.
+    pub max_mach: Peak,
+    /// Largest axial load up to the first apogee, g.
+    pub max_axial_load: Peak,
+    /// Largest dynamic pressure after the first apogee (re-entry), Pa.
+    pub descent_max_q: Peak,
+    /// Largest axial load after the first apogee (re-entry deceleration counts as negative), g.
+    pub descent_max_deceleration: Peak,
+    /// Past the first apogee: peaks go to the descent records.
+    pub descending: bool,
+    /// Lowest altitude after the first apogee (orbit coasts), m.
+    pub min_altitude: Peak,
+    /// Whether the lowest altitude is being tracked.
+    pub track_min_altitude: bool,
+}
+
+impl Tracker {
+    /// A sample of state `y` at `t` under `cfg`.
+    pub fn sample(model: &Model, cfg: &Config, t: f64, y: &SphericalState) -> Sample {
+        let (_, f) = model.spherical_rhs(cfg, t, y);
+        let air = model.env.atmosphere_at(f.altitude_m);
+        Sample {
+            time_s: t,
+            radius_m: y[spherical::R],
+            altitude_m: f.altitude_m,
+            latitude_deg: y[spherical::LAT].to_degrees(),
+            longitude_deg: y[spherical::LON].to_degrees(),
+            downrange_m: model.downrange_m(y),
+            speed_m_s: y[spherical::SPEED],
+            flight_path_angle_deg: y[spherical::FPA].to_degrees(),
+            azimuth_deg: y[spherical::HEADING].to_degrees().rem_euclid(360.0),
+            mass_kg: y[spherical::MASS],
+            thrust_n: f.thrust_n,
+            drag_n: f.drag_n,
+            mach: f.mach,
+            dynamic_pressure_pa: f.dynamic_pressure_pa,
+            axial_load_g: f.axial_load_g,
+            acceleration_m_s2: f.specific_force_enu.norm(),
+            stage: if cfg.lowest < model.vehicle.stages.len() {
+                cfg.lowest + 1
+            } else {
+                0
+            },
+            pressure_pa: air.pressure_pa,
+            temperature_k: air.temperature_k,
+            density_kg_m3: air.density_kg_m3,
+            speed_of_sound_m_s: air.speed_of_sound_m_s,
+        }
+    }
+
+    /// Record a row at an event (or a segment end) when recording.
+    pub fn push_sample(&mut self, model: &Model, cfg: &Config, t: f64, y: &SphericalState) {
+        if self.record {
+            self.samples.push(Self::sample(model, cfg, t, y));
+        }
+    }
+
+    fn offer(&mut self, f: &Forces, t: f64) {
+        if self.descending {
+            self.descent_max_q
+                .offer(f.dynamic_pressure_pa, t, f.altitude_m);
+            self.descent_max_deceleration
+                .offer(-f.axial_load_g, t, f.altitude_m);
+        } else {
+            self.max_q.offer(f.dynamic_pressure_pa, t, f.altitude_m);
+            self.max_mach.offer(f.mach, t, f.altitude_m);
+            self.max_axial_load.offer(f.axial_load_g, t, f.altitude_m);
+        }
+        if self.track_min_altitude {
+            self.min_altitude.offer(-f.altitude_m, t, f.altitude_m);
+        }
+    }
+}
+
+/// Observes one segment's steps for the tracker.
+pub struct SegmentObserver<'a> {
+    /// Records.
+    pub tracker: &'a mut Tracker,
+    /// Physics.
+    pub model: &'a Model,
+    /// The segment's configuration.
+    pub cfg: &'a Config,
+}
+
+/// Where the parabola through (0, f0), (1/2, f1), (1, f2) peaks, as a fraction of the step, when
+/// f1 is the largest of the three.
+fn parabola_peak(f0: f64, f1: f64, f2: f64) -> Option<f64> {
+    let curv = f0 - 2.0 * f1 + f2;
+    if f1 >= f0 && f1 >= f2 && curv < 0.0 {
+        let x = -(f2 - f0) / (2.0 * curv);
+        Some(0.5 + 0.5 * x.clamp(-1.0, 1.0))
+    } else {
+        None
+    }
+}
+
+impl StepObserver<8> for SegmentObserver<'_> {
+    fn on_step<D: Dense<8>>(&mut self, step: &D) {
+        let (t0, t1) = (step.t_start(), step.t_end());
+        let tm = 0.5 * (t0 + t1);
+        let eval = |t: f64| self.model.spherical_rhs(self.cfg, t, &step.eval(t)).1;
+        let (f0, fm, f1) = (eval(t0), eval(tm), eval(t1));
+        self.tracker.offer(&f0, t0);
+        self.tracker.offer(&fm, tm);
+        self.tracker.offer(&f1, t1);
+        // Refine interior peaks on the interpolant, then evaluate the true value there.
+        let quantities: [fn(&Forces) -> f64; 4] = [
+            |f| f.dynamic_pressure_pa,
+            |f| f.mach,
+            |f| f.axial_load_g,
+            |f| -f.axial_load_g,
+        ];
+        for q in quantities {
+            if let Some(theta) = parabola_peak(q(&f0), q(&fm), q(&f1)) {
+                let t = t0 + theta * (t1 - t0);
+                let f = eval(t);
+                self.tracker.offer(&f, t);
+            }
+        }
+        if self.tracker.track_min_altitude {
+            if let Some(theta) = parabola_peak(-f0.altitude_m, -fm.altitude_m, -f1.altitude_m) {
+                let t = t0 + theta * (t1 - t0);
+                let f = eval(t);
+                self.tracker.offer(&f, t);
+            }
+        }
+        if self.tracker.record {
+            loop {
+                let t = self.tracker.next_sample as f64 * self.tracker.interval_s;
+                if t > t1 + 1e-9 {
+                    break;
+                }
+                if t >= t0 - 1e-9 {
+                    let y = step.eval(t.clamp(t0, t1));
+                    let s = Tracker::sample(self.model, self.cfg, t, &y);
+                    self.tracker.samples.push(s);
+                }
+                self.tracker.next_sample += 1;
+            }
+        }
+    }
+}

@@ -1,0 +1,19 @@
+//! ascent: a launch-vehicle trajectory simulator and design optimiser.
+//!
+//! A 3-degree-of-freedom point-mass flight over a rotating WGS84 Earth in Tewari's planet-fixed
+//! spherical state, with zonal gravity, standard atmospheres, Mach-dependent drag, staging and
+//! events located exactly. See the README for the commands and `docs/` for the models.
+
+pub mod aero;
+pub mod atmosphere;
+pub mod commands;
+pub mod dynamics;
+pub mod earth;
+pub mod flight;
+pub mod gravity;
+pub mod integrate;
+pub mod orbit;
+pub mod problem;
+pub mod propulsion;
+pub mod report;
+pub mod vehicle;

@@ -1,0 +1,109 @@
+//! The `ascent` command line: parses arguments and calls the library.
+
+use ascent::atmosphere::AtmosphereKind;
+use ascent::commands::{self, CommandError};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "ascent",
+    version,
+    about = "Launch-vehicle trajectory simulator and design optimiser"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum AtmosphereArg {
+    #[value(name = "us76-hybrid")]
+    Us76Hybrid,
+    Tewari,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Tabulate an atmosphere model as CSV on stdout.
+    Atmosphere {
+        /// The model.
+        #[arg(long, value_enum, default_value = "us76-hybrid")]
+        model: AtmosphereArg,
+        /// First altitude, km.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        from_km: f64,
+        /// Last altitude, km.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        to_km: f64,
+        /// Step, km.
+        #[arg(long, default_value_t = 1.0)]
+        step_km: f64,
+    },
+    /// Fly a problem file and write summary.json, trajectory.csv and events.csv.
+    Simulate {
+        /// The problem file (JSON).
+        problem: PathBuf,
+        /// Output directory (default results/<problem stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a number: --set launch.elevation_deg=84.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+    },
+}
+
+fn finish(result: Result<(String, bool), CommandError>) -> ExitCode {
+    match result {
+        Ok((text, ok)) => {
+            println!("{text}");
+            if ok {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {
+        Command::Atmosphere {
+            model,
+            from_km,
+            to_km,
+            step_km,
+        } => {
+            let kind = match model {
+                AtmosphereArg::Us76Hybrid => AtmosphereKind::Us76Hybrid,
+                AtmosphereArg::Tewari => AtmosphereKind::Tewari,
+            };
+            match commands::atmosphere(kind, from_km, to_km, step_km) {
+                Ok(csv) => {
+                    print!("{csv}");
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(e.exit_code() as u8)
+                }
+            }
+        }
+        Command::Simulate { problem, out, set } => {
+            finish(commands::simulate(&problem, out.as_deref(), &set))
+        }
+    }
+}

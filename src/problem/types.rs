@@ -1,0 +1,437 @@
+//! The problem file's types, field by field (documented for users in `docs/problem-format.md`).
+//! Angles are degrees and every field names its unit; unknown fields are rejected.
+
+use crate::aero::CdTable;
+use crate::atmosphere::AtmosphereKind;
+use crate::earth::EarthShape;
+use crate::gravity::{GravityConstants, GravityModel};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+fn default_true() -> bool {
+    true
+}
+fn default_one() -> f64 {
+    1.0
+}
+fn default_epoch() -> String {
+    "2000-01-01T12:00:00Z".to_string()
+}
+fn default_liftoff() -> String {
+    "liftoff".to_string()
+}
+
+/// A whole problem: what flies, from where, how it is integrated and where it stops.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Problem {
+    /// A short name, used in reports.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Free-text notes: sources and derivations of the numbers (ignored by the program).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+    /// Launch from a site on a rail or tower (this or `initial_state`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub launch: Option<Launch>,
+    /// Start from a given state instead of a launch (orbit propagation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_state: Option<InitialState>,
+    /// Earth, gravity and air.
+    #[serde(default)]
+    pub environment: Environment,
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Pitch-over and other sequence settings.
+    #[serde(default)]
+    pub sequence: Sequence,
+    /// Integration method and tolerances.
+    #[serde(default)]
+    pub integrator: Integrator,
+    /// Where the flight stops.
+    #[serde(default)]
+    pub stop: Stop,
+    /// The optimiser's section (read by `ascent optimise`); kept verbatim here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub optimise: Option<serde_json::Value>,
+}
+
+/// A launch site and launcher.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Launch {
+    /// Geodetic latitude of the launcher, deg, -90..90.
+    pub latitude_deg: f64,
+    /// Longitude, deg east, -180..360.
+    pub longitude_deg: f64,
+    /// Height above the WGS84 ellipsoid, m.
+    #[serde(default)]
+    pub altitude_m: f64,
+    /// Length of the rail or tower the vehicle is guided along, m (> 0).
+    pub rail_length_m: f64,
+    /// Launcher elevation above the local geodetic horizontal (plumb-line), deg, 0 < e <= 90.
+    pub elevation_deg: f64,
+    /// Launcher azimuth from geodetic north, clockwise, deg.
+    pub azimuth_deg: f64,
+    /// Lift-off time, UTC, RFC 3339 (e.g. "2018-02-03T05:03:00Z").
+    #[serde(default = "default_epoch")]
+    pub epoch_utc: String,
+}
+
+/// A starting state given directly: exactly one of its two forms.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// Time of the state, UTC, RFC 3339.
+    #[serde(default = "default_epoch")]
+    pub epoch_utc: String,
+    /// Osculating Keplerian elements in the J2000 frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orbit: Option<OrbitElements>,
+    /// A planet-fixed spherical state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet_fixed: Option<PlanetFixedState>,
+}
+
+/// Keplerian elements (J2000 mean equator and equinox).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitElements {
+    /// Semi-major axis, m.
+    pub semi_major_axis_m: f64,
+    /// Eccentricity, 0 <= e < 1.
+    pub eccentricity: f64,
+    /// Inclination, deg, 0..180.
+    pub inclination_deg: f64,
+    /// Right ascension of the ascending node, deg.
+    pub raan_deg: f64,
+    /// Argument of perigee, deg.
+    pub arg_perigee_deg: f64,
+    /// True anomaly, deg.
+    pub true_anomaly_deg: f64,
+}
+
+/// Tewari's state, relative to the rotating Earth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanetFixedState {
+    /// Altitude above the ellipsoid along the radius, m.
+    pub altitude_m: f64,
+    /// Geocentric latitude, deg.
+    pub latitude_deg: f64,
+    /// Longitude, deg.
+    pub longitude_deg: f64,
+    /// Speed relative to the rotating Earth, m/s (> 0).
+    pub speed_m_s: f64,
+    /// Flight-path angle above the local horizontal, deg.
+    pub flight_path_angle_deg: f64,
+    /// Heading from north, clockwise, deg.
+    pub azimuth_deg: f64,
+}
+
+/// The physical environment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Environment {
+    /// `us76-hybrid` (default), `tewari` or `vacuum`.
+    #[serde(default)]
+    pub atmosphere: AtmosphereKind,
+    /// `spherical`, `j2` or `j2-j4` (default).
+    #[serde(default)]
+    pub gravity: GravityModel,
+    /// `wgs84` (default), `egm96`, or `tewari` (the book's wrong-signed J3, J4: replication only).
+    #[serde(default)]
+    pub gravity_constants: GravityConstants,
+    /// `wgs84` (default), `seed-approximation` or `sphere`: the surface altitude is measured from.
+    #[serde(default)]
+    pub earth_shape: EarthShape,
+    /// Whether the Earth rotates (default true).
+    #[serde(default = "default_true")]
+    pub earth_rotation: bool,
+}
+
+impl Default for Environment {
+    fn default() -> Self {
+        Environment {
+            atmosphere: AtmosphereKind::default(),
+            gravity: GravityModel::default(),
+            gravity_constants: GravityConstants::default(),
+            earth_shape: EarthShape::default(),
+            earth_rotation: true,
+        }
+    }
+}
+
+/// The vehicle: stages from the bottom (stage 0 burns first) to the top, and the payload.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Vehicle {
+    /// Reference area of the Cd tables, m^2 (> 0).
+    pub reference_area_m2: f64,
+    /// Payload mass, kg (>= 0); stays on after the last separation.
+    pub payload_mass_kg: f64,
+    /// A factor on every Cd (default 1).
+    #[serde(default = "default_one")]
+    pub cd_scale: f64,
+    /// Named Cd-versus-Mach tables.
+    #[serde(default)]
+    pub cd_tables: BTreeMap<String, CdTable>,
+    /// Cd table of the payload alone, after the last separation (default: the top stage's power-off).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload_cd_table: Option<String>,
+    /// The stages, bottom first.
+    #[serde(default)]
+    pub stages: Vec<Stage>,
+}
+
+/// One stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stage {
+    /// Name, used in events (`<name>_burnout`, `<name>_separation`).
+    pub name: String,
+    /// Inert mass that separates with the stage, kg (> 0).
+    pub dry_mass_kg: f64,
+    /// Its engines (may be empty for an inert section).
+    #[serde(default)]
+    pub engines: Vec<Engine>,
+    /// When it separates (default: at its own burnout).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub separation: Option<Trigger>,
+    /// Cd table while this is the lowest stage and any engine burns.
+    pub cd_power_on: String,
+    /// Cd table while this is the lowest stage and no engine burns (default: `cd_power_on`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_power_off: Option<String>,
+    /// Thrust direction while this is the lowest stage.
+    #[serde(default)]
+    pub thrust_direction: ThrustDirection,
+}
+
+/// How the thrust is pointed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustDirection {
+    /// `velocity` (default: along the relative velocity, the zero-lift gravity turn), `local` (pitch
+    /// and heading held in the local horizon) or `inertial` (the pitch and heading of the local
+    /// horizon when this stage becomes the lowest, then held fixed in inertial space: a
+    /// spin-stabilised stage).
+    #[serde(default)]
+    pub mode: ThrustMode,
+    /// Pitch above the local horizontal, deg (modes `local` and `inertial`).
+    #[serde(default)]
+    pub pitch_deg: f64,
+    /// Heading from north, clockwise, deg (modes `local` and `inertial`).
+    #[serde(default)]
+    pub heading_deg: f64,
+}
+
+/// Thrust direction modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ThrustMode {
+    /// Along the velocity relative to the air.
+    #[default]
+    Velocity,
+    /// Fixed pitch and heading in the local horizon.
+    Local,
+    /// Fixed in inertial space.
+    Inertial,
+}
+
+/// An engine or motor.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Engine {
+    /// Name, used in events (`<name>_ignition`, `<name>_burnout`).
+    pub name: String,
+    /// Propellant burnt, kg (> 0).
+    pub propellant_mass_kg: f64,
+    /// Burn time, s: required for a constant thrust; with a table, rescales its time axis (same
+    /// impulse: a shorter burn of the same propellant gives more thrust).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub burn_time_s: Option<f64>,
+    /// Constant thrust at the rating condition, N (give this or `isp_s`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_n: Option<f64>,
+    /// Specific impulse at the rating condition, s: thrust = m_p g0 Isp / t_b.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub isp_s: Option<f64>,
+    /// Thrust against time from ignition, instead of a constant thrust.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_table: Option<ThrustTable>,
+    /// `sea_level` (default) or `vacuum`: the condition thrust and Isp are given at.
+    #[serde(default)]
+    pub rating: Rating,
+    /// Nozzle exit area for the back-pressure term F = F_ref + (p_ref - p_a) A_e, m^2 (default 0).
+    #[serde(default)]
+    pub nozzle_exit_area_m2: f64,
+    /// When it ignites (default: at lift-off).
+    #[serde(default)]
+    pub ignition: Trigger,
+}
+
+/// A thrust-versus-time table.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustTable {
+    /// Times from ignition, s: from 0, strictly increasing.
+    pub time_s: Vec<f64>,
+    /// Thrust at each time, N (>= 0).
+    pub thrust_n: Vec<f64>,
+}
+
+/// The condition thrust is rated at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Rating {
+    /// At sea-level ambient pressure.
+    #[default]
+    SeaLevel,
+    /// In vacuum.
+    Vacuum,
+}
+
+/// "At `delay_s` after event `after`".
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trigger {
+    /// The event: `liftoff` (default), `rail_exit`, `pitch_over`, `apogee`, `<engine>_ignition`,
+    /// `<engine>_burnout`, `<stage>_burnout`, `<stage>_separation`, or `never`.
+    #[serde(default = "default_liftoff")]
+    pub after: String,
+    /// Delay after it, s (>= 0).
+    #[serde(default)]
+    pub delay_s: f64,
+}
+
+impl Default for Trigger {
+    fn default() -> Self {
+        Trigger {
+            after: default_liftoff(),
+            delay_s: 0.0,
+        }
+    }
+}
+
+/// Sequence settings beyond the engines' and stages' own triggers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Sequence {
+    /// A pitch-over kick, then the gravity turn.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pitch_over: Option<PitchOver>,
+}
+
+/// At `time_s` after lift-off (or at rail exit, if later), the flight-path angle drops by `kick_deg`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PitchOver {
+    /// Time after lift-off, s (>= 0).
+    pub time_s: f64,
+    /// Kick, deg (0..90).
+    pub kick_deg: f64,
+}
+
+/// Integration settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Integrator {
+    /// `dopri5` (default) or `rk4`.
+    #[serde(default)]
+    pub method: Method,
+    /// Relative tolerance (Dormand-Prince), 1e-14..1e-2 (default 1e-9).
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// RK4's fixed step, s (default 0.01).
+    #[serde(default = "default_step")]
+    pub step_s: f64,
+    /// Largest step, s (default 60).
+    #[serde(default = "default_max_step")]
+    pub max_step_s: f64,
+    /// Interval of `trajectory.csv` rows, s (default 1).
+    #[serde(default = "default_one")]
+    pub output_interval_s: f64,
+    /// Most steps in a flight (default 1,000,000).
+    #[serde(default = "default_max_steps")]
+    pub max_steps: usize,
+}
+
+fn default_rtol() -> f64 {
+    1e-9
+}
+fn default_step() -> f64 {
+    0.01
+}
+fn default_max_step() -> f64 {
+    60.0
+}
+fn default_max_steps() -> usize {
+    1_000_000
+}
+
+impl Default for Integrator {
+    fn default() -> Self {
+        Integrator {
+            method: Method::default(),
+            rtol: default_rtol(),
+            step_s: default_step(),
+            max_step_s: default_max_step(),
+            output_interval_s: 1.0,
+            max_steps: default_max_steps(),
+        }
+    }
+}
+
+/// Integration methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Dormand-Prince 5(4), adaptive.
+    #[default]
+    Dopri5,
+    /// Classical Runge-Kutta, fixed step.
+    Rk4,
+}
+
+/// Where the flight stops.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stop {
+    /// `impact` (default), `apogee`, `burnout` (the last engine's) or `time`.
+    #[serde(default)]
+    pub at: StopAt,
+    /// The flight ends here whatever else happens, s after the start (default 10,000).
+    #[serde(default = "default_max_time")]
+    pub max_time_s: f64,
+}
+
+fn default_max_time() -> f64 {
+    10_000.0
+}
+
+impl Default for Stop {
+    fn default() -> Self {
+        Stop {
+            at: StopAt::default(),
+            max_time_s: default_max_time(),
+        }
+    }
+}
+
+/// Stop conditions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StopAt {
+    /// When the altitude falls to 0.
+    #[default]
+    Impact,
+    /// At the first apogee.
+    Apogee,
+    /// At the last burnout (and the separations due then).
+    Burnout,
+    /// At `max_time_s`.
+    Time,
+}

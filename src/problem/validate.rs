@@ -1,0 +1,524 @@
+//! Range and consistency checks on a typed problem. Every issue is collected, not only the first.
+
+use super::{Engine, Issue, Problem, Stage, Trigger};
+use crate::aero::CdTable;
+use std::collections::{BTreeMap, BTreeSet};
+
+struct Checker {
+    issues: Vec<Issue>,
+}
+
+impl Checker {
+    fn push(&mut self, path: &str, found: impl ToString, allowed: impl ToString) {
+        self.issues.push(Issue {
+            path: path.to_string(),
+            found: found.to_string(),
+            allowed: allowed.to_string(),
+        });
+    }
+
+    /// `lo <= x <= hi` (finite).
+    fn range(&mut self, path: &str, x: f64, lo: f64, hi: f64, unit: &str) {
+        if !(x.is_finite() && x >= lo && x <= hi) {
+            self.push(path, x, format!("allowed: {lo} to {hi} {unit}"));
+        }
+    }
+
+    /// `0 < x <= hi` (finite).
+    fn positive(&mut self, path: &str, x: f64, hi: f64, unit: &str) {
+        if !(x.is_finite() && x > 0.0 && x <= hi) {
+            self.push(path, x, format!("allowed: above 0, up to {hi} {unit}"));
+        }
+    }
+
+    fn epoch(&mut self, path: &str, text: &str) {
+        if chrono::DateTime::parse_from_rfc3339(text).is_err() {
+            self.push(
+                path,
+                format!("\"{text}\""),
+                "allowed: an RFC 3339 UTC time such as \"2018-02-03T05:03:00Z\"",
+            );
+        }
+    }
+
+    fn cd_table(&mut self, path: &str, t: &CdTable) {
+        if t.mach.is_empty() || t.mach.len() != t.cd.len() {
+            self.push(
+                path,
+                format!("{} Mach numbers and {} Cd values", t.mach.len(), t.cd.len()),
+                "allowed: the same number (at least 1) of each",
+            );
+            return;
+        }
+        increasing(self, &format!("{path}.mach"), &t.mach, 0.0, 100.0);
+        for (i, &c) in t.cd.iter().enumerate() {
+            self.range(&format!("{path}.cd.{i}"), c, 0.0, 100.0, "");
+        }
+    }
+}
+
+/// Strictly increasing, finite, within [lo, hi].
+fn increasing(c: &mut Checker, path: &str, xs: &[f64], lo: f64, hi: f64) {
+    for (i, &x) in xs.iter().enumerate() {
+        if !(x.is_finite() && x >= lo && x <= hi) {
+            c.push(&format!("{path}.{i}"), x, format!("allowed: {lo} to {hi}"));
+        } else if i > 0 && x <= xs[i - 1] {
+            c.push(
+                &format!("{path}.{i}"),
+                format!("{x} after {}", xs[i - 1]),
+                "allowed: strictly increasing values",
+            );
+        }
+    }
+}
+
+/// All issues with `p`; empty when it is valid.
+pub fn validate(p: &Problem) -> Vec<Issue> {
+    let mut c = Checker { issues: Vec::new() };
+    if p.name.trim().is_empty() {
+        c.push("name", "an empty name", "allowed: any non-empty text");
+    }
+    match (&p.launch, &p.initial_state) {
+        (Some(_), Some(_)) => c.push(
+            "initial_state",
+            "both `launch` and `initial_state`",
+            "allowed: exactly one of them",
+        ),
+        (None, None) => c.push(
+            "launch",
+            "neither `launch` nor `initial_state`",
+            "allowed: exactly one of them",
+        ),
+        _ => {}
+    }
+    if let Some(l) = &p.launch {
+        c.range("launch.latitude_deg", l.latitude_deg, -90.0, 90.0, "deg");
+        c.range(
+            "launch.longitude_deg",
+            l.longitude_deg,
+            -180.0,
+            360.0,
+            "deg",
+        );
+        c.range("launch.altitude_m", l.altitude_m, -500.0, 10_000.0, "m");
+        c.positive("launch.rail_length_m", l.rail_length_m, 10_000.0, "m");
+        c.positive("launch.elevation_deg", l.elevation_deg, 90.0, "deg");
+        c.range("launch.azimuth_deg", l.azimuth_deg, -360.0, 360.0, "deg");
+        c.epoch("launch.epoch_utc", &l.epoch_utc);
+        if p.vehicle.stages.is_empty() {
+            c.push(
+                "vehicle.stages",
+                "an empty list",
+                "allowed: at least one stage for a launch",
+            );
+        }
+    }
+    if let Some(s) = &p.initial_state {
+        c.epoch("initial_state.epoch_utc", &s.epoch_utc);
+        match (&s.orbit, &s.planet_fixed) {
+            (Some(o), None) => {
+                c.range(
+                    "initial_state.orbit.eccentricity",
+                    o.eccentricity,
+                    0.0,
+                    0.99,
+                    "",
+                );
+                let perigee = o.semi_major_axis_m * (1.0 - o.eccentricity);
+                if !(o.semi_major_axis_m.is_finite()
+                    && perigee > 6.0e6
+                    && o.semi_major_axis_m < 1e9)
+                {
+                    c.push(
+                        "initial_state.orbit.semi_major_axis_m",
+                        o.semi_major_axis_m,
+                        "allowed: a perigee radius above 6,000 km and a below 1e9 m",
+                    );
+                }
+                c.range(
+                    "initial_state.orbit.inclination_deg",
+                    o.inclination_deg,
+                    0.0,
+                    180.0,
+                    "deg",
+                );
+                c.range(
+                    "initial_state.orbit.raan_deg",
+                    o.raan_deg,
+                    -360.0,
+                    360.0,
+                    "deg",
+                );
+                c.range(
+                    "initial_state.orbit.arg_perigee_deg",
+                    o.arg_perigee_deg,
+                    -360.0,
+                    360.0,
+                    "deg",
+                );
+                c.range(
+                    "initial_state.orbit.true_anomaly_deg",
+                    o.true_anomaly_deg,
+                    -360.0,
+                    360.0,
+                    "deg",
+                );
+            }
+            (None, Some(f)) => {
+                c.range(
+                    "initial_state.planet_fixed.altitude_m",
+                    f.altitude_m,
+                    -500.0,
+                    1e8,
+                    "m",
+                );
+                c.range(
+                    "initial_state.planet_fixed.latitude_deg",
+                    f.latitude_deg,
+                    -90.0,
+                    90.0,
+                    "deg",
+                );
+                c.range(
+                    "initial_state.planet_fixed.longitude_deg",
+                    f.longitude_deg,
+                    -180.0,
+                    360.0,
+                    "deg",
+                );
+                c.positive(
+                    "initial_state.planet_fixed.speed_m_s",
+                    f.speed_m_s,
+                    1e5,
+                    "m/s",
+                );
+                c.range(
+                    "initial_state.planet_fixed.flight_path_angle_deg",
+                    f.flight_path_angle_deg,
+                    -90.0,
+                    90.0,
+                    "deg",
+                );
+                c.range(
+                    "initial_state.planet_fixed.azimuth_deg",
+                    f.azimuth_deg,
+                    -360.0,
+                    360.0,
+                    "deg",
+                );
+            }
+            _ => c.push(
+                "initial_state",
+                "not exactly one of `orbit` and `planet_fixed`",
+                "allowed: exactly one of them",
+            ),
+        }
+    }
+    vehicle(&mut c, p);
+    if let Some(po) = &p.sequence.pitch_over {
+        c.range("sequence.pitch_over.time_s", po.time_s, 0.0, 1e5, "s");
+        c.range(
+            "sequence.pitch_over.kick_deg",
+            po.kick_deg,
+            0.0,
+            89.0,
+            "deg",
+        );
+    }
+    let i = &p.integrator;
+    c.range("integrator.rtol", i.rtol, 1e-14, 1e-2, "");
+    c.positive("integrator.step_s", i.step_s, 100.0, "s");
+    c.positive("integrator.max_step_s", i.max_step_s, 1e5, "s");
+    c.range(
+        "integrator.output_interval_s",
+        i.output_interval_s,
+        1e-3,
+        1e5,
+        "s",
+    );
+    if i.max_steps == 0 || i.max_steps > 100_000_000 {
+        c.push(
+            "integrator.max_steps",
+            i.max_steps,
+            "allowed: 1 to 100,000,000",
+        );
+    }
+    c.positive("stop.max_time_s", p.stop.max_time_s, 1e8, "s");
+    c.issues
+}
+
+fn vehicle(c: &mut Checker, p: &Problem) {
+    let v = &p.vehicle;
+    c.positive("vehicle.reference_area_m2", v.reference_area_m2, 1e3, "m^2");
+    c.range("vehicle.payload_mass_kg", v.payload_mass_kg, 0.0, 1e7, "kg");
+    c.positive("vehicle.cd_scale", v.cd_scale, 100.0, "");
+    for (name, t) in &v.cd_tables {
+        c.cd_table(&format!("vehicle.cd_tables.{name}"), t);
+    }
+    let table_names: Vec<&str> = v.cd_tables.keys().map(String::as_str).collect();
+    let known_table = |c: &mut Checker, path: &str, name: &str| {
+        if !v.cd_tables.contains_key(name) {
+            c.push(
+                path,
+                format!("\"{name}\""),
+                format!(
+                    "allowed: a table of vehicle.cd_tables ({})",
+                    if table_names.is_empty() {
+                        "none defined".to_string()
+                    } else {
+                        table_names.join(", ")
+                    }
+                ),
+            );
+        }
+    };
+    if let Some(t) = &v.payload_cd_table {
+        known_table(c, "vehicle.payload_cd_table", t);
+    }
+    // Names of things that fire events must be unique and must not collide.
+    let mut names: BTreeSet<String> = BTreeSet::new();
+    let mut claim = |c: &mut Checker, path: &str, name: &str| {
+        if name.trim().is_empty() || name.contains(char::is_whitespace) {
+            c.push(
+                path,
+                format!("\"{name}\""),
+                "allowed: a non-empty name without spaces",
+            );
+        } else if !names.insert(name.to_string()) {
+            c.push(
+                path,
+                format!("\"{name}\" again"),
+                "allowed: a name no other stage or engine has",
+            );
+        }
+    };
+    for (si, s) in v.stages.iter().enumerate() {
+        let sp = format!("vehicle.stages.{si}");
+        claim(c, &format!("{sp}.name"), &s.name);
+        for (ei, e) in s.engines.iter().enumerate() {
+            claim(c, &format!("{sp}.engines.{ei}.name"), &e.name);
+        }
+    }
+    let events = event_names(p);
+    for (si, s) in v.stages.iter().enumerate() {
+        stage(c, p, si, s, &events, &known_table);
+    }
+    cycles(c, p);
+}
+
+/// Every event a trigger may name.
+fn event_names(p: &Problem) -> BTreeSet<String> {
+    let mut out: BTreeSet<String> = ["liftoff", "rail_exit", "apogee", "never"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if p.sequence.pitch_over.is_some() {
+        out.insert("pitch_over".into());
+    }
+    for s in &p.vehicle.stages {
+        out.insert(format!("{}_separation", s.name));
+        if !s.engines.is_empty() {
+            out.insert(format!("{}_burnout", s.name));
+        }
+        for e in &s.engines {
+            out.insert(format!("{}_ignition", e.name));
+            out.insert(format!("{}_burnout", e.name));
+        }
+    }
+    out
+}
+
+fn trigger(c: &mut Checker, path: &str, t: &Trigger, events: &BTreeSet<String>) {
+    if !events.contains(&t.after) {
+        let list: Vec<&str> = events.iter().map(String::as_str).collect();
+        c.push(
+            &format!("{path}.after"),
+            format!("\"{}\"", t.after),
+            format!("allowed: one of {}", list.join(", ")),
+        );
+    }
+    c.range(&format!("{path}.delay_s"), t.delay_s, 0.0, 1e6, "s");
+}
+
+fn stage(
+    c: &mut Checker,
+    p: &Problem,
+    si: usize,
+    s: &Stage,
+    events: &BTreeSet<String>,
+    known_table: &dyn Fn(&mut Checker, &str, &str),
+) {
+    let sp = format!("vehicle.stages.{si}");
+    c.positive(&format!("{sp}.dry_mass_kg"), s.dry_mass_kg, 1e7, "kg");
+    known_table(c, &format!("{sp}.cd_power_on"), &s.cd_power_on);
+    if let Some(t) = &s.cd_power_off {
+        known_table(c, &format!("{sp}.cd_power_off"), t);
+    }
+    match &s.separation {
+        Some(t) => trigger(c, &format!("{sp}.separation"), t, events),
+        None if s.engines.is_empty() => c.push(
+            &format!("{sp}.separation"),
+            "no separation trigger on a stage without engines",
+            "allowed: a trigger such as {\"after\": \"liftoff\", \"delay_s\": 30}",
+        ),
+        None => {}
+    }
+    let td = &s.thrust_direction;
+    c.range(
+        &format!("{sp}.thrust_direction.pitch_deg"),
+        td.pitch_deg,
+        -90.0,
+        90.0,
+        "deg",
+    );
+    c.range(
+        &format!("{sp}.thrust_direction.heading_deg"),
+        td.heading_deg,
+        -360.0,
+        360.0,
+        "deg",
+    );
+    for (ei, e) in s.engines.iter().enumerate() {
+        engine(c, &format!("{sp}.engines.{ei}"), e, events);
+    }
+    let _ = p;
+}
+
+fn engine(c: &mut Checker, path: &str, e: &Engine, events: &BTreeSet<String>) {
+    c.positive(
+        &format!("{path}.propellant_mass_kg"),
+        e.propellant_mass_kg,
+        1e7,
+        "kg",
+    );
+    c.range(
+        &format!("{path}.nozzle_exit_area_m2"),
+        e.nozzle_exit_area_m2,
+        0.0,
+        100.0,
+        "m^2",
+    );
+    if let Some(b) = e.burn_time_s {
+        c.positive(&format!("{path}.burn_time_s"), b, 1e5, "s");
+    }
+    match &e.thrust_table {
+        None => {
+            if e.burn_time_s.is_none() {
+                c.push(
+                    &format!("{path}.burn_time_s"),
+                    "nothing",
+                    "allowed: a burn time in s (required without a thrust_table)",
+                );
+            }
+            match (e.thrust_n, e.isp_s) {
+                (Some(f), None) => c.positive(&format!("{path}.thrust_n"), f, 1e9, "N"),
+                (None, Some(isp)) => c.positive(&format!("{path}.isp_s"), isp, 1000.0, "s"),
+                _ => c.push(
+                    &format!("{path}.thrust_n"),
+                    if e.thrust_n.is_some() {
+                        "both thrust_n and isp_s"
+                    } else {
+                        "neither thrust_n nor isp_s"
+                    },
+                    "allowed: exactly one of thrust_n and isp_s",
+                ),
+            }
+        }
+        Some(t) => {
+            if e.thrust_n.is_some() || e.isp_s.is_some() {
+                c.push(
+                    &format!("{path}.thrust_table"),
+                    "a thrust_table with thrust_n or isp_s",
+                    "allowed: a table alone (mass flow follows the table and the propellant)",
+                );
+            }
+            let tp = format!("{path}.thrust_table");
+            if t.time_s.len() < 2 || t.time_s.len() != t.thrust_n.len() {
+                c.push(
+                    &tp,
+                    format!("{} times and {} thrusts", t.time_s.len(), t.thrust_n.len()),
+                    "allowed: the same number (at least 2) of each",
+                );
+            } else {
+                if t.time_s[0] != 0.0 {
+                    c.push(
+                        &format!("{tp}.time_s.0"),
+                        t.time_s[0],
+                        "allowed: 0 (tables start at ignition)",
+                    );
+                }
+                increasing(c, &format!("{tp}.time_s"), &t.time_s, 0.0, 1e5);
+                for (i, &f) in t.thrust_n.iter().enumerate() {
+                    c.range(&format!("{tp}.thrust_n.{i}"), f, 0.0, 1e9, "N");
+                }
+                if !t.thrust_n.iter().any(|&f| f > 0.0) {
+                    c.push(
+                        &format!("{tp}.thrust_n"),
+                        "no positive thrust",
+                        "allowed: some thrust above 0",
+                    );
+                }
+            }
+        }
+    }
+    trigger(c, &format!("{path}.ignition"), &e.ignition, events);
+}
+
+/// Triggers that wait on each other in a ring never fire: report the ring.
+fn cycles(c: &mut Checker, p: &Problem) {
+    // event -> (the event it waits for, the path of the trigger)
+    let mut waits: BTreeMap<String, (String, String)> = BTreeMap::new();
+    for (si, s) in p.vehicle.stages.iter().enumerate() {
+        let sp = format!("vehicle.stages.{si}");
+        let sep = s
+            .separation
+            .clone()
+            .map(|t| t.after)
+            .unwrap_or_else(|| format!("{}_burnout", s.name));
+        waits.insert(
+            format!("{}_separation", s.name),
+            (sep, format!("{sp}.separation")),
+        );
+        for (ei, e) in s.engines.iter().enumerate() {
+            let ep = format!("{sp}.engines.{ei}");
+            waits.insert(
+                format!("{}_ignition", e.name),
+                (e.ignition.after.clone(), format!("{ep}.ignition")),
+            );
+            waits.insert(
+                format!("{}_burnout", e.name),
+                (format!("{}_ignition", e.name), format!("{ep}.ignition")),
+            );
+        }
+        // A stage burns out when its last engine does; following any one engine finds the ring.
+        for e in &s.engines {
+            waits
+                .entry(format!("{}_burnout", s.name))
+                .or_insert((format!("{}_burnout", e.name), format!("{sp}.engines")));
+        }
+    }
+    let mut reported: BTreeSet<String> = BTreeSet::new();
+    for start in waits.keys() {
+        let mut seen: Vec<&str> = vec![start.as_str()];
+        let mut cur = start.as_str();
+        while let Some((next, path)) = waits.get(cur) {
+            if next == start {
+                let ring = seen.join(" <- ");
+                if seen.iter().all(|e| !reported.contains(*e)) {
+                    c.push(
+                        path,
+                        format!("a ring of triggers: {ring} <- {start}"),
+                        "allowed: triggers that lead back to lift-off",
+                    );
+                }
+                reported.extend(seen.iter().map(|s| s.to_string()));
+                break;
+            }
+            if seen.contains(&next.as_str()) {
+                break;
+            }
+            seen.push(next.as_str());
+            cur = next.as_str();
+        }
+    }
+}

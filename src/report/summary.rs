@@ -1,0 +1,210 @@
+//! `summary.json`: the figures of a flight a user looks at first.
+
+use crate::dynamics::spherical;
+use crate::flight::{EventRecord, Flight, Peak};
+use crate::report::tables::{event_rows, EventRow};
+use serde::Serialize;
+
+/// The whole summary.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Problem name.
+    pub name: String,
+    /// How the flight ended (`impact`, `apogee`, `burnout`, `completed`, or a failure).
+    pub status: String,
+    /// Why, for failures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+    /// First apogee altitude, m.
+    pub apogee_altitude_m: Option<f64>,
+    /// First apogee time, s.
+    pub apogee_time_s: Option<f64>,
+    /// Ground distance at the first apogee, m.
+    pub apogee_downrange_m: Option<f64>,
+    /// Impact time, s.
+    pub impact_time_s: Option<f64>,
+    /// Ground distance at impact, m.
+    pub impact_downrange_m: Option<f64>,
+    /// Largest dynamic pressure of the ascent (up to the first apogee), Pa.
+    pub max_dynamic_pressure_pa: Option<f64>,
+    /// Time of the largest dynamic pressure, s.
+    pub max_dynamic_pressure_time_s: Option<f64>,
+    /// Largest Mach number of the ascent.
+    pub max_mach: Option<f64>,
+    /// Largest axial load of the ascent, g.
+    pub max_axial_load_g: Option<f64>,
+    /// Largest dynamic pressure after the first apogee (re-entry), Pa.
+    pub descent_max_dynamic_pressure_pa: Option<f64>,
+    /// Largest deceleration after the first apogee, g.
+    pub descent_max_deceleration_g: Option<f64>,
+    /// Lowest altitude after the first apogee, m (when tracked: orbit coasts).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_altitude_after_apogee_m: Option<f64>,
+    /// Lift-off (or start) mass, kg.
+    pub initial_mass_kg: f64,
+    /// Payload mass, kg.
+    pub payload_mass_kg: f64,
+    /// Every event.
+    pub events: Vec<EventRow>,
+    /// The state where the flight ended.
+    pub final_state: FinalState,
+    /// Osculating elements at the final state (J2000 axes).
+    pub orbit: OrbitSummary,
+    /// Right-hand-side evaluations.
+    pub rhs_evaluations: u64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps.
+    pub rejected_steps: u64,
+    /// ascent's version.
+    pub ascent_version: String,
+    /// SHA-256 of the problem as run (its canonical JSON, after `--set`).
+    pub problem_sha256: String,
+}
+
+/// The final state.
+#[derive(Debug, Clone, Serialize)]
+pub struct FinalState {
+    /// Time, s.
+    pub time_s: f64,
+    /// Geocentric radius, m.
+    pub radius_m: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Geocentric latitude, deg.
+    pub latitude_deg: f64,
+    /// Longitude, deg.
+    pub longitude_deg: f64,
+    /// Speed relative to the rotating Earth, m/s.
+    pub speed_m_s: f64,
+    /// Flight-path angle, deg.
+    pub flight_path_angle_deg: f64,
+    /// Heading, deg.
+    pub azimuth_deg: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Inertial state, J2000 axes.
+    pub eci: Eci,
+}
+
+/// An inertial state.
+#[derive(Debug, Clone, Serialize)]
+pub struct Eci {
+    /// m.
+    pub x_m: f64,
+    /// m.
+    pub y_m: f64,
+    /// m.
+    pub z_m: f64,
+    /// m/s.
+    pub vx_m_s: f64,
+    /// m/s.
+    pub vy_m_s: f64,
+    /// m/s.
+    pub vz_m_s: f64,
+}
+
+/// Osculating elements.
+#[derive(Debug, Clone, Serialize)]
+pub struct OrbitSummary {
+    /// m.
+    pub semi_major_axis_m: f64,
+    /// -
+    pub eccentricity: f64,
+    /// deg.
+    pub inclination_deg: f64,
+    /// deg.
+    pub raan_deg: f64,
+    /// deg.
+    pub arg_perigee_deg: f64,
+    /// deg.
+    pub true_anomaly_deg: f64,
+    /// Above the equatorial radius, m.
+    pub perigee_altitude_m: f64,
+    /// Above the equatorial radius, m (null when unbound).
+    pub apogee_altitude_m: Option<f64>,
+    /// Period, s (null when unbound).
+    pub period_s: Option<f64>,
+}
+
+fn peak(p: &Peak) -> Option<f64> {
+    p.value.is_finite().then_some(p.value)
+}
+
+fn at<'a>(flight: &'a Flight, name: &str) -> Option<&'a EventRecord> {
+    flight.event(name)
+}
+
+/// Build the summary of a flight.
+pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
+    let y = &flight.final_state;
+    let model = &flight.model;
+    let eci = model.j2000(flight.final_time_s, y);
+    let el = model.elements(flight.final_time_s, y);
+    let mu = model.env.gravity.mu_m3_s2;
+    let bound = el.eccentricity < 1.0;
+    let apogee = at(flight, "apogee");
+    let impact = at(flight, "impact");
+    let tr = &flight.tracker;
+    Summary {
+        name: name.to_string(),
+        status: flight.status.as_str().to_string(),
+        message: flight.message.clone(),
+        apogee_altitude_m: apogee.map(|e| e.altitude_m),
+        apogee_time_s: apogee.map(|e| e.time_s),
+        apogee_downrange_m: apogee.map(|e| e.downrange_m),
+        impact_time_s: impact.map(|e| e.time_s),
+        impact_downrange_m: impact.map(|e| e.downrange_m),
+        max_dynamic_pressure_pa: peak(&tr.max_q),
+        max_dynamic_pressure_time_s: peak(&tr.max_q).map(|_| tr.max_q.time_s),
+        max_mach: peak(&tr.max_mach),
+        max_axial_load_g: peak(&tr.max_axial_load),
+        descent_max_dynamic_pressure_pa: peak(&tr.descent_max_q),
+        descent_max_deceleration_g: peak(&tr.descent_max_deceleration),
+        min_altitude_after_apogee_m: tr
+            .track_min_altitude
+            .then(|| peak(&tr.min_altitude).map(|v| -v))
+            .flatten(),
+        initial_mass_kg: flight
+            .events
+            .first()
+            .map_or(y[spherical::MASS], |e| e.state[spherical::MASS]),
+        payload_mass_kg: model.vehicle.payload_mass_kg,
+        events: event_rows(flight),
+        final_state: FinalState {
+            time_s: flight.final_time_s,
+            radius_m: y[spherical::R],
+            altitude_m: model.altitude_m(y),
+            latitude_deg: y[spherical::LAT].to_degrees(),
+            longitude_deg: y[spherical::LON].to_degrees(),
+            speed_m_s: y[spherical::SPEED],
+            flight_path_angle_deg: y[spherical::FPA].to_degrees(),
+            azimuth_deg: y[spherical::HEADING].to_degrees().rem_euclid(360.0),
+            mass_kg: y[spherical::MASS],
+            eci: Eci {
+                x_m: eci.position_m.x,
+                y_m: eci.position_m.y,
+                z_m: eci.position_m.z,
+                vx_m_s: eci.velocity_m_s.x,
+                vy_m_s: eci.velocity_m_s.y,
+                vz_m_s: eci.velocity_m_s.z,
+            },
+        },
+        orbit: OrbitSummary {
+            semi_major_axis_m: el.semi_major_axis_m,
+            eccentricity: el.eccentricity,
+            inclination_deg: el.inclination_rad.to_degrees(),
+            raan_deg: el.raan_rad.to_degrees(),
+            arg_perigee_deg: el.arg_perigee_rad.to_degrees(),
+            true_anomaly_deg: el.true_anomaly_rad.to_degrees(),
+            perigee_altitude_m: el.perigee_altitude_m(),
+            apogee_altitude_m: bound.then(|| el.apogee_altitude_m()),
+            period_s: bound.then(|| el.period_s(mu)),
+        },
+        rhs_evaluations: flight.stats.rhs_evaluations,
+        steps: flight.stats.steps,
+        rejected_steps: flight.stats.rejected_steps,
+        ascent_version: env!("CARGO_PKG_VERSION").to_string(),
+        problem_sha256: problem_sha256.to_string(),
+    }
+}
