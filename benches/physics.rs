@@ -33,9 +33,16 @@ fn equations_of_motion(c: &mut Criterion) {
         500.0,
         30_000.0,
     ]);
-    c.bench_function("eom: spherical rhs, J2-J4, us76-hybrid, thrust and drag", |b| {
-        b.iter(|| model.spherical_rhs(black_box(&cfg), black_box(20.0), black_box(&y)).0)
-    });
+    c.bench_function(
+        "eom: spherical rhs, J2-J4, us76-hybrid, thrust and drag",
+        |b| {
+            b.iter(|| {
+                model
+                    .spherical_rhs(black_box(&cfg), black_box(20.0), black_box(&y))
+                    .0
+            })
+        },
+    );
 }
 
 fn flights(c: &mut Criterion) {
