@@ -200,3 +200,145 @@ pub fn simulate(
         flight.status.is_success(),
     ))
 }
+
+/// Options of `ascent optimise` given on the command line (each overrides the file).
+#[derive(Debug, Clone, Default)]
+pub struct OptimiseArgs {
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Method.
+    pub method: Option<crate::optimise::spec::MethodChoice>,
+    /// Threads (default: all cores).
+    pub threads: Option<usize>,
+    /// Seed.
+    pub seed: Option<u64>,
+    /// Flight budget.
+    pub max_evaluations: Option<usize>,
+    /// `--set` overrides.
+    pub sets: Vec<String>,
+}
+
+/// Set by Ctrl-C: the optimiser stops at its next iteration and writes what it has.
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// `ascent optimise`: returns the human summary and the exit code (0 converged and verified, 1 not,
+/// 130 interrupted).
+pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), CommandError> {
+    use crate::optimise::{design::DesignProblem, run, spec::OptimiseSpec};
+    let name = file.display().to_string();
+    let overrides = parse_sets(&args.sets)?;
+    let (problem, value) = problem::load(file, &overrides)?;
+    let section = value.get("optimise").cloned().ok_or_else(|| {
+        CommandError::Input(format!(
+            "{name}: `optimise`: missing; allowed: an object with variables, objective and constraints (docs/problem-format.md)"
+        ))
+    })?;
+    let spec: OptimiseSpec = serde_path_to_error::deserialize(&section).map_err(|e| {
+        CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner()))
+    })?;
+    if args.threads == Some(0) || args.threads.is_some_and(|t| t > 1024) {
+        return Err(CommandError::Input("--threads: allowed: 1 to 1024".into()));
+    }
+    let invalid = |issues| {
+        CommandError::from(ProblemError::Invalid {
+            file: name.clone(),
+            issues,
+        })
+    };
+    let design = DesignProblem::new(value.clone(), &name, &spec).map_err(invalid)?;
+    // Every quantity named must exist in a flight's summary (or the problem).
+    let start = design.file_values();
+    let (flight0, summary0, v0) = design
+        .fly(&start, 1.0, false)
+        .ok_or_else(|| CommandError::Input(format!("{name}: the file's design cannot be flown")))?;
+    let missing = design.check_quantities(&summary0, &v0);
+    if !missing.is_empty() {
+        return Err(invalid(missing));
+    }
+    drop(flight0);
+    let _ = problem;
+    let method = args.method.unwrap_or(spec.method);
+    let seed = args.seed.unwrap_or(spec.seed);
+    let budget = args.max_evaluations.unwrap_or(spec.max_evaluations);
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(budget as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let mut design = design.with_progress(bar.clone());
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        builder = builder.num_threads(t);
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))?;
+    let started = std::time::Instant::now();
+    let mut outcome =
+        pool.install(|| run::run(&mut design, &spec, method, seed, budget, Some(&INTERRUPTED)));
+    bar.finish_and_clear();
+    outcome.optimum.run.wall_time_s = started.elapsed().as_secs_f64();
+    outcome.optimum.run.threads = pool.current_num_threads();
+
+    // Outputs: the record, the history, the optimised problem and the optimum's flight.
+    let (p_opt, v_opt) = design.problem_at(&outcome.x).map_err(CommandError::Run)?;
+    let flight = flight::fly_with(&p_opt, &FlyOptions::default())
+        .map_err(|e| CommandError::Run(e.to_string()))?;
+    let sha = problem_sha256(&v_opt);
+    let (mut outputs, s) = flight_outputs(&p_opt.name, &flight, &sha)?;
+    let enc = |e: &dyn std::fmt::Display| CommandError::Run(format!("cannot encode outputs: {e}"));
+    outputs.add(
+        "optimum.json",
+        report::json_bytes(&outcome.optimum).map_err(|e| enc(&e))?,
+    );
+    outputs.add(
+        "history.csv",
+        tables::csv_bytes(&outcome.history).map_err(|e| enc(&e))?,
+    );
+    outputs.add(
+        "problem_optimised.json",
+        report::json_bytes(&v_opt).map_err(|e| enc(&e))?,
+    );
+    let dir = args.out.clone().unwrap_or_else(|| default_out_dir(file));
+    outputs
+        .commit(&dir)
+        .map_err(|e| CommandError::Run(format!("cannot write {}: {e}", dir.display())))?;
+    let o = &outcome.optimum;
+    let mut text = vec![format!(
+        "{}: {} ({}verified), {} iterations, {} flights, {:.3} s on {} threads",
+        p_opt.name,
+        o.status,
+        if o.verified { "" } else { "not " },
+        o.iterations,
+        o.evaluations,
+        o.run.wall_time_s,
+        o.run.threads
+    )];
+    text.push(format!(
+        "  objective ({}) = {}",
+        o.objective.kind, o.objective.value
+    ));
+    for (p, v) in &o.design {
+        text.push(format!("  {p} = {v}"));
+    }
+    for c in &o.constraints {
+        text.push(format!(
+            "  {} = {} ({} {}){}",
+            c.quantity,
+            c.value,
+            c.op.symbol(),
+            c.bound,
+            if c.satisfied { "" } else { "  VIOLATED" }
+        ));
+    }
+    text.push(human_summary(&s));
+    text.push(format!("  outputs in {}", dir.display()));
+    let code = if outcome.interrupted {
+        130
+    } else if outcome.success {
+        0
+    } else {
+        1
+    };
+    Ok((text.join("\n"), code))
+}

@@ -12,6 +12,7 @@ pub mod earth;
 pub mod flight;
 pub mod gravity;
 pub mod integrate;
+pub mod optimise;
 pub mod orbit;
 pub mod problem;
 pub mod propulsion;

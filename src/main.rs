@@ -24,6 +24,13 @@ enum AtmosphereArg {
     Tewari,
 }
 
+#[derive(Clone, Copy, ValueEnum)]
+enum MethodArg {
+    Auto,
+    Sqp,
+    Swarm,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Tabulate an atmosphere model as CSV on stdout.
@@ -40,6 +47,31 @@ enum Command {
         /// Step, km.
         #[arg(long, default_value_t = 1.0)]
         step_km: f64,
+    },
+    /// Optimise a problem's design: optimum.json, history.csv, problem_optimised.json and the
+    /// optimum's flight.
+    #[command(alias = "optimize")]
+    Optimise {
+        /// The problem file (JSON) with an `optimise` section.
+        problem: PathBuf,
+        /// Output directory (default results/<problem stem>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// auto (swarm then SQP), sqp or swarm.
+        #[arg(long, value_enum)]
+        method: Option<MethodArg>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Seed of the swarm.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Most flights.
+        #[arg(long)]
+        max_evaluations: Option<usize>,
+        /// Override a number: --set launch.elevation_deg=84.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
     },
     /// Fly a problem file and write summary.json, trajectory.csv and events.csv.
     Simulate {
@@ -95,6 +127,39 @@ fn main() -> ExitCode {
                 Ok(csv) => {
                     print!("{csv}");
                     ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(e.exit_code() as u8)
+                }
+            }
+        }
+        Command::Optimise {
+            problem,
+            out,
+            method,
+            threads,
+            seed,
+            max_evaluations,
+            set,
+        } => {
+            use ascent::optimise::spec::MethodChoice;
+            let args = commands::OptimiseArgs {
+                out,
+                method: method.map(|m| match m {
+                    MethodArg::Auto => MethodChoice::Auto,
+                    MethodArg::Sqp => MethodChoice::Sqp,
+                    MethodArg::Swarm => MethodChoice::Swarm,
+                }),
+                threads,
+                seed,
+                max_evaluations,
+                sets: set,
+            };
+            match commands::optimise(&problem, &args) {
+                Ok((text, code)) => {
+                    println!("{text}");
+                    ExitCode::from(code as u8)
                 }
                 Err(e) => {
                     eprintln!("error: {e}");

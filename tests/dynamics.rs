@@ -19,6 +19,7 @@ fn settings<const N: usize>(rtol: f64, atol: SVector<f64, N>) -> Settings<N> {
     Settings {
         rtol,
         atol,
+        offset: nalgebra::SVector::zeros(),
         step_s: 0.0,
         max_step_s: 60.0,
         min_step_s: 1e-12,

@@ -327,6 +327,16 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
     let mut settings = Settings {
         rtol,
         atol: floors * rtol,
+        offset: SVector::<f64, 8>::from([
+            crate::earth::EQUATORIAL_RADIUS_M,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+        ]),
         step_s: match ig.method {
             Method::Rk4 => ig.step_s * options.tolerance_factor.sqrt().sqrt(),
             Method::Dopri5 => 0.0,

@@ -97,12 +97,12 @@ fn error_norm<const N: usize>(
     err: &SVector<f64, N>,
     y0: &SVector<f64, N>,
     y1: &SVector<f64, N>,
-    rtol: f64,
-    atol: &SVector<f64, N>,
+    s: &Settings<N>,
 ) -> f64 {
     let mut sum = 0.0;
     for i in 0..N {
-        let sk = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
+        let o = s.offset[i];
+        let sk = s.atol[i] + s.rtol * (y0[i] - o).abs().max((y1[i] - o).abs());
         let q = err[i] / sk;
         sum += q * q;
     }
@@ -122,7 +122,7 @@ fn initial_step<const N: usize, F>(
 where
     F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {
-    let scale = |i: usize| s.atol[i] + s.rtol * y0[i].abs();
+    let scale = |i: usize| s.atol[i] + s.rtol * (y0[i] - s.offset[i]).abs();
     let mut dnf = 0.0;
     let mut dny = 0.0;
     for i in 0..N {
@@ -247,7 +247,7 @@ where
         let err_vec = (k1 * e[0] + k3 * e[2] + k4 * e[3] + k5 * e[4] + k6 * e[5] + k7 * e[6]) * hd;
         let finite = all_finite(&y_new) && all_finite(&k7);
         let err = if finite {
-            error_norm(&err_vec, &y, &y_new, settings.rtol, &settings.atol)
+            error_norm(&err_vec, &y, &y_new, settings)
         } else {
             f64::INFINITY
         };

@@ -66,6 +66,10 @@ pub struct Settings<const N: usize> {
     pub rtol: f64,
     /// Absolute tolerance per component (Dormand-Prince).
     pub atol: SVector<f64, N>,
+    /// Subtracted from each component before the relative tolerance applies: the error of
+    /// component i is measured against atol_i + rtol max(|y0_i - o_i|, |y1_i - o_i|). The flight
+    /// sets o_r = Re, so that the radius is held to rtol times the altitude, not the radius.
+    pub offset: SVector<f64, N>,
     /// Step size: the fixed step for RK4, the first trial step for Dormand-Prince (0: automatic).
     pub step_s: f64,
     /// Largest step, s.

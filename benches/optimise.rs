@@ -1,0 +1,88 @@
+//! Speed of the optimiser: one finite-difference gradient of the Aerobee case on 1 and 2 threads,
+//! and the whole Aerobee reconstruction. Run with `cargo bench --bench optimise`.
+
+use ascent::optimise::design::DesignProblem;
+use ascent::optimise::gradient::{differences, Scheme};
+use ascent::optimise::nlp::{Nlp, Scaling};
+use ascent::optimise::run;
+use ascent::optimise::spec::OptimiseSpec;
+use criterion::{criterion_group, criterion_main, Criterion};
+use serde_json::Value;
+use std::hint::black_box;
+use std::time::Duration;
+
+fn aerobee() -> (Value, OptimiseSpec) {
+    let text = std::fs::read_to_string("problems/aerobee150a.json").expect("problem file");
+    let v: Value = serde_json::from_str(&text).expect("json");
+    let spec: OptimiseSpec =
+        serde_json::from_value(v["optimise"].clone()).expect("optimise section");
+    (v, spec)
+}
+
+fn gradient(c: &mut Criterion) {
+    let (v, spec) = aerobee();
+    let design = DesignProblem::new(v, "aerobee", &spec).expect("design");
+    let scaling = Scaling::of(&design);
+    let x = [81.0];
+    let z = scaling.to_z(&x);
+    let at = design.evaluate(&x).expect("flies");
+    let mut g = c.benchmark_group("gradient");
+    g.measurement_time(Duration::from_secs(5));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("pool");
+        g.bench_function(
+            format!("aerobee central difference, {threads} thread(s)"),
+            |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        differences(
+                            &design,
+                            &scaling,
+                            black_box(&z),
+                            &at,
+                            &[1e-3],
+                            Scheme::Central,
+                        )
+                        .expect("gradient")
+                    })
+                })
+            },
+        );
+    }
+    g.finish();
+}
+
+fn reconstruction(c: &mut Criterion) {
+    let (v, spec) = aerobee();
+    let mut g = c.benchmark_group("optimise");
+    g.sample_size(20);
+    g.measurement_time(Duration::from_secs(5));
+    g.bench_function("aerobee reconstruction (auto), 2 threads", |b| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool");
+        b.iter(|| {
+            let mut design = DesignProblem::new(v.clone(), "aerobee", &spec).expect("design");
+            let out = pool.install(|| {
+                run::run(
+                    &mut design,
+                    &spec,
+                    spec.method,
+                    spec.seed,
+                    spec.max_evaluations,
+                    None,
+                )
+            });
+            assert!(out.success);
+            out.optimum.evaluations
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, gradient, reconstruction);
+criterion_main!(benches);
