@@ -12,7 +12,11 @@ use std::hint::black_box;
 use std::time::Duration;
 
 fn aerobee() -> (Value, OptimiseSpec) {
-    let text = std::fs::read_to_string("problems/aerobee150a.json").expect("problem file");
+    load("problems/aerobee150a.json")
+}
+
+fn load(file: &str) -> (Value, OptimiseSpec) {
+    let text = std::fs::read_to_string(file).expect("problem file");
     let v: Value = serde_json::from_str(&text).expect("json");
     let spec: OptimiseSpec =
         serde_json::from_value(v["optimise"].clone()).expect("optimise section");
@@ -84,5 +88,37 @@ fn reconstruction(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gradient, reconstruction);
+fn leo_cubesat(c: &mut Criterion) {
+    let (v, spec) = load("problems/leo_cubesat.json");
+    let mut g = c.benchmark_group("optimise");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(15));
+    g.bench_function(
+        "leo_cubesat from the committed file (auto), 2 threads",
+        |b| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .expect("pool");
+            b.iter(|| {
+                let mut design = DesignProblem::new(v.clone(), "leo", &spec).expect("design");
+                let out = pool.install(|| {
+                    run::run(
+                        &mut design,
+                        &spec,
+                        spec.method,
+                        spec.seed,
+                        spec.max_evaluations,
+                        None,
+                    )
+                });
+                assert!(out.success);
+                out.optimum.evaluations
+            })
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(benches, gradient, reconstruction, leo_cubesat);
 criterion_main!(benches);

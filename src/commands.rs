@@ -342,3 +342,25 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     };
     Ok((text.join("\n"), code))
 }
+
+/// `ascent gallery`: regenerate the committed outputs of the canonical runs in `results/`:
+/// the Aerobee reconstruction, the leo_cubesat optimum, the SS-520-5 flight and the reference orbit.
+pub fn gallery() -> Result<(String, i32), CommandError> {
+    let mut lines = Vec::new();
+    let mut code = 0;
+    for name in ["aerobee150a", "leo_cubesat"] {
+        let file = PathBuf::from(format!("problems/{name}.json"));
+        let (text, c) = optimise(&file, &OptimiseArgs::default())?;
+        lines.push(text);
+        code = code.max(c);
+    }
+    for name in ["ss520_5", "orbit_leo"] {
+        let file = PathBuf::from(format!("problems/{name}.json"));
+        let (text, ok) = simulate(&file, None, &[])?;
+        lines.push(text);
+        if !ok {
+            code = code.max(1);
+        }
+    }
+    Ok((lines.join("\n\n"), code))
+}

@@ -73,6 +73,9 @@ enum Command {
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
     },
+    /// Regenerate results/: the canonical runs (Aerobee reconstruction, leo_cubesat optimum,
+    /// SS-520-5 flight, reference orbit).
+    Gallery,
     /// Fly a problem file and write summary.json, trajectory.csv and events.csv.
     Simulate {
         /// The problem file (JSON).
@@ -86,10 +89,17 @@ enum Command {
     },
 }
 
+/// Print to stdout; a closed pipe (`ascent ... | head`) is not an error.
+fn print_out(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{text}").and_then(|()| out.flush());
+}
+
 fn finish(result: Result<(String, bool), CommandError>) -> ExitCode {
     match result {
         Ok((text, ok)) => {
-            println!("{text}");
+            print_out(&text);
             if ok {
                 ExitCode::SUCCESS
             } else {
@@ -125,7 +135,7 @@ fn main() -> ExitCode {
             };
             match commands::atmosphere(kind, from_km, to_km, step_km) {
                 Ok(csv) => {
-                    print!("{csv}");
+                    print_out(csv.trim_end());
                     ExitCode::SUCCESS
                 }
                 Err(e) => {
@@ -158,7 +168,7 @@ fn main() -> ExitCode {
             };
             match commands::optimise(&problem, &args) {
                 Ok((text, code)) => {
-                    println!("{text}");
+                    print_out(&text);
                     ExitCode::from(code as u8)
                 }
                 Err(e) => {
@@ -167,6 +177,16 @@ fn main() -> ExitCode {
                 }
             }
         }
+        Command::Gallery => match commands::gallery() {
+            Ok((text, code)) => {
+                print_out(&text);
+                ExitCode::from(code as u8)
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(e.exit_code() as u8)
+            }
+        },
         Command::Simulate { problem, out, set } => {
             finish(commands::simulate(&problem, out.as_deref(), &set))
         }

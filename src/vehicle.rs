@@ -75,6 +75,8 @@ pub struct Vehicle {
     pub cd_scale: f64,
     /// Payload mass, kg.
     pub payload_mass_kg: f64,
+    /// Masses dropped at events: (name, mass kg, trigger).
+    pub jettisons: Vec<(String, f64, Trigger)>,
 }
 
 impl Vehicle {
@@ -143,12 +145,19 @@ impl Vehicle {
             reference_area_m2: spec.reference_area_m2,
             cd_scale: spec.cd_scale,
             payload_mass_kg: spec.payload_mass_kg,
+            jettisons: spec
+                .jettisons
+                .iter()
+                .map(|j| (j.name.clone(), j.mass_kg, j.at.clone()))
+                .collect(),
         })
     }
 
-    /// Lift-off mass: payload, every stage's inert mass and every engine's propellant, kg.
+    /// Lift-off mass: payload, jettisoned masses, every stage's inert mass and every engine's
+    /// propellant, kg.
     pub fn initial_mass_kg(&self) -> f64 {
         self.payload_mass_kg
+            + self.jettisons.iter().map(|j| j.1).sum::<f64>()
             + self.stages.iter().map(|s| s.dry_mass_kg).sum::<f64>()
             + self
                 .engines

@@ -118,6 +118,8 @@ pub struct Flight {
     pub stats: Stats,
     /// The physics it was flown with (for frames and derived outputs).
     pub model: Model,
+    /// The problem's `stop.orbit_perigee_floor_m`.
+    pub perigee_floor_m: f64,
 }
 
 impl Flight {
@@ -158,6 +160,7 @@ enum Action {
     Ignite(usize),
     Burnout(usize),
     Separate(usize),
+    Jettison(usize),
     PitchOver,
 }
 
@@ -305,6 +308,11 @@ impl State<'_> {
                     .inertial_direction_for(&self.cfg, self.t, &self.y);
                 self.record(format!("{}_separation", v.stages[s].name), tracker);
             }
+            Action::Jettison(j) => {
+                let (name, mass, _) = &v.jettisons[j];
+                self.y[spherical::MASS] -= mass;
+                self.record(format!("{name}_jettison"), tracker);
+            }
             Action::PitchOver => {
                 if self.cfg.on_rail {
                     self.kick_due = true;
@@ -381,6 +389,9 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
     for (i, s) in model.vehicle.stages.iter().enumerate() {
         wait(&mut st.seq, &s.separation, Action::Separate(i));
     }
+    for (i, j) in model.vehicle.jettisons.iter().enumerate() {
+        wait(&mut st.seq, &j.2, Action::Jettison(i));
+    }
     if let Some(p) = &problem.sequence.pitch_over {
         st.seq.schedule(p.time_s, Action::PitchOver);
     }
@@ -394,7 +405,8 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         st.seq.fired("liftoff", 0.0);
     }
     let stop = problem.stop.at;
-    let t_max = problem.stop.max_time_s;
+    let mut t_max = problem.stop.max_time_s;
+    let mut coasting = false;
     let mut stats = Stats::default();
     let mut last_step = 0.0;
     let mut message = None;
@@ -409,12 +421,26 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         let burning = st.cfg.ignited_at.iter().any(Option::is_some);
         let pending = st.seq.ignition_pending();
         if stop == StopAt::Burnout
+            && !coasting
             && n_engines > 0
             && !burning
             && !pending
             && st.seq.next_time().is_none_or(|t| t > st.t)
         {
-            break FlightStatus::Burnout;
+            st.record("insertion".into(), &mut tracker);
+            if st.apogee_seen {
+                tracker.descending = true;
+            }
+            let el = model.elements(st.t, &st.y);
+            if problem.stop.coast_orbits > 0.0 && el.eccentricity < 1.0 {
+                coasting = true;
+                let period = el.period_s(model.env.gravity.mu_m3_s2);
+                t_max = t_max.min(st.t + problem.stop.coast_orbits * period);
+                tracker.track_min_altitude = true;
+                tracker.min_altitude = Peak::default();
+            } else {
+                break FlightStatus::Burnout;
+            }
         }
         if st.cfg.on_rail && !burning && !pending && st.y[spherical::SPEED] <= 0.0 {
             message = Some("no engine burning on the rail: the vehicle never moves".into());
@@ -423,6 +449,9 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         if st.t >= t_max {
             break if stop == StopAt::Time {
                 FlightStatus::Completed
+            } else if coasting {
+                st.record("coast_end".into(), &mut tracker);
+                FlightStatus::Burnout
             } else {
                 FlightStatus::MaxTime
             };
@@ -517,8 +546,14 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
             }
             Some(1) => {
                 st.apogee_seen = true;
-                tracker.track_min_altitude = options.track_min_altitude;
-                tracker.descending = true;
+                if options.track_min_altitude {
+                    tracker.track_min_altitude = true;
+                }
+                // The ascent ends at the first apogee unless engines are still to burn.
+                let burning = st.cfg.ignited_at.iter().any(Option::is_some);
+                if !burning && !st.seq.ignition_pending() {
+                    tracker.descending = true;
+                }
                 st.record("apogee".into(), &mut tracker);
                 if stop == StopAt::Apogee {
                     break FlightStatus::Apogee;
@@ -550,5 +585,6 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         tracker,
         stats,
         model,
+        perigee_floor_m: problem.stop.orbit_perigee_floor_m,
     })
 }

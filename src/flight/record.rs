@@ -183,16 +183,33 @@ pub struct SegmentObserver<'a> {
     pub cfg: &'a Config,
 }
 
-/// Where the parabola through (0, f0), (1/2, f1), (1, f2) peaks, as a fraction of the step, when
-/// f1 is the largest of the three.
-fn parabola_peak(f0: f64, f1: f64, f2: f64) -> Option<f64> {
-    let curv = f0 - 2.0 * f1 + f2;
-    if f1 >= f0 && f1 >= f2 && curv < 0.0 {
-        let x = -(f2 - f0) / (2.0 * curv);
-        Some(0.5 + 0.5 * x.clamp(-1.0, 1.0))
-    } else {
-        None
+/// The maximum of `f` on [a, b] by golden-section search, to a span of 1e-10 (b - a): (t, f(t)).
+///
+/// Kiefer (1953); the function is unimodal on a step that holds an interior peak.
+fn golden_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (a, b);
+    let tol = 1e-10 * (b - a);
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let (mut fc, mut fd) = (f(c), f(d));
+    while b - a > tol {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = f(d);
+        }
     }
+    let t = 0.5 * (a + b);
+    (t, f(t))
 }
 
 impl StepObserver<8> for SegmentObserver<'_> {
@@ -204,23 +221,27 @@ impl StepObserver<8> for SegmentObserver<'_> {
         self.tracker.offer(&f0, t0);
         self.tracker.offer(&fm, tm);
         self.tracker.offer(&f1, t1);
-        // Refine interior peaks on the interpolant, then evaluate the true value there.
-        let quantities: [fn(&Forces) -> f64; 4] = [
+        // A step whose quantity rises at its start and falls at its end holds an interior peak:
+        // locate it on the interpolant (the peak is then smooth in the inputs, as constraints need).
+        let quantities: [fn(&Forces) -> f64; 5] = [
             |f| f.dynamic_pressure_pa,
             |f| f.mach,
             |f| f.axial_load_g,
             |f| -f.axial_load_g,
+            |f| -f.altitude_m,
         ];
-        for q in quantities {
-            if let Some(theta) = parabola_peak(q(&f0), q(&fm), q(&f1)) {
-                let t = t0 + theta * (t1 - t0);
-                let f = eval(t);
-                self.tracker.offer(&f, t);
+        let delta = 1e-6 * (t1 - t0);
+        for (i, q) in quantities.iter().enumerate() {
+            if i == 4 && !self.tracker.track_min_altitude {
+                continue;
             }
-        }
-        if self.tracker.track_min_altitude {
-            if let Some(theta) = parabola_peak(-f0.altitude_m, -fm.altitude_m, -f1.altitude_m) {
-                let t = t0 + theta * (t1 - t0);
+            if (t1 - t0) <= 0.0 || q(&fm) < q(&f0).max(q(&f1)) - 0.5 * (q(&f0) - q(&f1)).abs() {
+                continue;
+            }
+            let rising = q(&eval(t0 + delta)) > q(&f0);
+            let falling = q(&eval(t1 - delta)) > q(&f1);
+            if rising && falling {
+                let (t, _) = golden_max(&|t| q(&eval(t)), t0, t1);
                 let f = eval(t);
                 self.tracker.offer(&f, t);
             }

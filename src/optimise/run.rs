@@ -185,17 +185,25 @@ pub fn run(
     };
     let mut multipliers = vec![0.0; design.constraints.len()];
     let kinds = design.kinds().to_vec();
-    let f_scale = design.evaluate(&x0).map_or(1.0, |p| p.f.abs().max(1e-3));
-    // The objective's noise: its change when the start is re-flown 100 times tighter.
+    let f_scale = design.evaluate(&x0).map_or(1.0, |p| p.f.abs().max(1.0));
+    // The merit function's noise: how much objective and constraints change when the start is
+    // re-flown 100 times tighter.
     let noise = {
         let at = |factor: f64| {
             design
                 .fly(&x0, factor, false)
                 .and_then(|(f, s, v)| design.measure(&f, &s, &v))
-                .map(|m| m.objective)
         };
         match (at(1.0), at(0.01)) {
-            (Some(a), Some(b)) => ((a - b).abs() / f_scale).max(1e-15),
+            (Some(a), Some(b)) => {
+                let dc: f64 = a
+                    .scaled
+                    .iter()
+                    .zip(&b.scaled)
+                    .map(|(p, q)| (p - q).abs())
+                    .sum();
+                ((a.objective - b.objective).abs() / f_scale + dc).max(1e-15)
+            }
             _ => 1e-9,
         }
     };

@@ -9,8 +9,9 @@
 //! change of the Lagrangian's gradient, y is replaced by theta y + (1 - theta) B s where
 //! s'y < 0.2 s'Bs, theta = 0.8 s'Bs / (s'Bs - s'y), keeping B positive definite.
 //!
-//! Convergence: the largest constraint violation below the constraint tolerance and either the step
-//! or the KKT stationarity residual ||grad f + J' lambda + bound multipliers||_inf below the
+//! Convergence: the largest constraint violation below the constraint tolerance and either the
+//! objective changing by less than the tolerance on two successive steps (SLSQP's test, Kraft 1988,
+//! DFVLR-FB 88-28), the step or the KKT stationarity residual ||grad f + J' lambda + bound multipliers||_inf below the
 //! tolerance (Nocedal & Wright, *Numerical Optimization*, 2nd ed., §18), or, for an objective
 //! computed by an adaptive integrator, the decrease the QP model promises, -(g'd + d'Bd/2), below
 //! the objective's noise level (Moré & Wild 2011, "Estimating computational noise", SIAM J. Sci.
@@ -178,7 +179,7 @@ pub fn sqp(
         return fail(SqpStatus::EvaluationFailed, z, 1);
     };
     evaluations += 1;
-    let f_scale = pt.f.abs().max(1e-3);
+    let f_scale = pt.f.abs().max(1.0);
     let Some(mut der) = differences(nlp, &scaling, &z, &pt, &opt.steps, opt.scheme) else {
         return fail(SqpStatus::EvaluationFailed, z, evaluations);
     };
@@ -198,6 +199,7 @@ pub fn sqp(
     let mut stationarity = f64::INFINITY;
     let mut status = SqpStatus::MaxIterations;
     let mut iterations = 0;
+    let mut still = 0;
     for k in 1..=opt.max_iterations {
         if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             status = SqpStatus::Interrupted;
@@ -224,7 +226,7 @@ pub fn sqp(
         let sol = match qp::solve(&data) {
             Ok(s) => s,
             Err(_) => {
-                let rho = 100.0 * (1.0 + mu + g.amax());
+                let rho = 1e3 * (1.0 + g.amax());
                 match qp::solve_elastic(&data, rho) {
                     Ok(s) => s,
                     Err(_) => {
@@ -252,16 +254,22 @@ pub fn sqp(
         let viol = max_violation(&kinds, &pt.c);
         let d = sol.d.clone();
         let d_norm = d.amax();
-        let predicted = -(g.dot(&d) + 0.5 * d.dot(&(&b * &d)));
+        // The merit decrease the QP model promises, and whether the trust region cut the step.
+        let predicted = -(g.dot(&d) + 0.5 * d.dot(&(&b * &d)))
+            + mu * (l1_violation(&kinds, &pt.c) - sol.elastic_violation);
         let resolved = opt.noise > 0.0 && predicted <= opt.noise;
+        let free_step = d_norm < 0.5 * radius;
         if viol <= opt.constraint_tolerance
-            && (d_norm <= opt.tolerance || stationarity <= opt.tolerance || resolved)
+            && ((d_norm <= opt.tolerance && free_step) || stationarity <= opt.tolerance || resolved)
         {
             status = SqpStatus::Converged;
             iterations = k - 1;
             break;
         }
-        mu = mu.max(1.1 * lambda.iter().fold(0.0_f64, |a, l| a.max(l.abs())) + 1e-6);
+        // Penalty above the largest multiplier; allowed to relax by half an iteration, so that one
+        // large multiplier far from the solution does not swamp the merit function with noise.
+        let lambda_max = lambda.iter().fold(0.0_f64, |a, l| a.max(l.abs()));
+        mu = (0.5 * mu).max(1.1 * lambda_max + 1e-6);
         let merit = |p: &Point| p.f / f_scale + mu * l1_violation(&kinds, &p.c);
         let phi0 = merit(&pt);
         let slope = g.dot(&d) - mu * (l1_violation(&kinds, &pt.c) - sol.elastic_violation);
@@ -277,10 +285,41 @@ pub fn sqp(
                 .map(|(zi, di)| (zi + alpha * di).clamp(0.0, 1.0))
                 .collect();
             evaluations += 1;
-            if let Some(p) = nlp.evaluate(&scaling.to_x(&zt)) {
-                if merit(&p) <= phi0 + 1e-4 * alpha * slope.min(0.0) {
+            // Armijo, relaxed by twice the noise level (Berahas, Byrd & Nocedal 2019, "Derivative-
+            // free optimization of noisy functions via quasi-Newton methods", SIAM J. Optim. 29).
+            let armijo =
+                |p: &Point, a: f64| merit(p) <= phi0 + 1e-4 * a * slope.min(0.0) + 2.0 * opt.noise;
+            let trial = nlp.evaluate(&scaling.to_x(&zt));
+            if let Some(p) = trial {
+                if armijo(&p, alpha) {
                     accepted = Some((zt, p));
                     break;
+                }
+                if alpha == 1.0 && spent + evaluations < opt.max_evaluations {
+                    // Second-order correction (Fletcher 1982; Nocedal & Wright §15.6): re-solve the QP
+                    // with the constraints' values at the trial point, c(z + d) + J (d' - d), against
+                    // the Maratos effect.
+                    let c_eq2 = pick(&p.c, &split.eq) - &j_eq * &d;
+                    let c_in2 = pick(&p.c, &split.ineq) - &j_in * &d;
+                    let soc = QpData {
+                        c_eq: &c_eq2,
+                        c_in: &c_in2,
+                        ..data
+                    };
+                    if let Ok(corr) = qp::solve(&soc) {
+                        let zc: Vec<f64> = z
+                            .iter()
+                            .zip(corr.d.iter())
+                            .map(|(zi, di)| (zi + di).clamp(0.0, 1.0))
+                            .collect();
+                        evaluations += 1;
+                        if let Some(pc) = nlp.evaluate(&scaling.to_x(&zc)) {
+                            if armijo(&pc, 1.0) {
+                                accepted = Some((zc, pc));
+                                break;
+                            }
+                        }
+                    }
                 }
             }
             alpha *= 0.5;
@@ -337,6 +376,7 @@ pub fn sqp(
         } else if alpha < 1.0 {
             radius = (alpha * d_norm).max(1e-6);
         }
+        let f_change = (pt_new.f - pt.f).abs() / f_scale;
         z = zt;
         pt = pt_new;
         der = der_new;
@@ -348,6 +388,19 @@ pub fn sqp(
             step_norm: step,
             merit: merit(&pt),
         });
+        // SLSQP's test (Kraft 1988): the objective has stopped changing, on two steps running,
+        // at a feasible point.
+        if f_change <= opt.tolerance.max(opt.noise)
+            && max_violation(&kinds, &pt.c) <= opt.constraint_tolerance
+        {
+            still += 1;
+            if still >= 2 {
+                status = SqpStatus::Converged;
+                break;
+            }
+        } else {
+            still = 0;
+        }
     }
     let complementarity = split
         .ineq

@@ -156,9 +156,39 @@ pub fn from_value(value: &Value, name: &str) -> Result<Problem, ProblemError> {
 pub fn load(file: &Path, overrides: &[(String, f64)]) -> Result<(Problem, Value), ProblemError> {
     let name = file.display().to_string();
     let mut value = read_json(file)?;
-    apply_overrides(&mut value, overrides, &name)?;
-    let problem = from_value(&value, &name)?;
-    Ok((problem, value))
+    // A `--set` may name a field the file leaves at its default; the typed reading decides
+    // whether such a field exists.
+    let mut added = Vec::new();
+    for (path, x) in overrides {
+        match paths::set_or_add_number(&mut value, path, *x) {
+            Ok(true) => added.push(path.clone()),
+            Ok(false) => {}
+            Err(source) => {
+                return Err(ProblemError::Path {
+                    file: name.clone(),
+                    source,
+                })
+            }
+        }
+    }
+    match from_value(&value, &name) {
+        Err(ProblemError::Field { path, message, .. }) if added.contains(&path) => {
+            // An added key the format does not know: the path does not exist.
+            let (parent, part) = path
+                .rsplit_once('.')
+                .unwrap_or(("the problem", path.as_str()));
+            Err(ProblemError::Path {
+                file: name,
+                source: paths::PathError::Missing {
+                    path: path.clone(),
+                    parent: format!("`{parent}`"),
+                    part: format!("`{part}`"),
+                    available: message,
+                },
+            })
+        }
+        other => Ok((other?, value)),
+    }
 }
 
 fn dotted(path: &serde_path_to_error::Path) -> String {

@@ -166,6 +166,34 @@ pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), PathEr
     Ok(())
 }
 
+/// As [`set_number`], but a missing last part under an existing object is added (a field left at
+/// its default in the file, such as `stop.coast_orbits`). Returns whether it was added; the typed
+/// reading that follows rejects a key the format does not know.
+pub fn set_or_add_number(root: &mut Value, path: &str, value: f64) -> Result<bool, PathError> {
+    match set_number(root, path, value) {
+        Ok(()) => Ok(false),
+        Err(e @ PathError::Missing { .. }) => {
+            let (parent, last) = match path.rsplit_once('.') {
+                Some((p, l)) => (Some(p), l),
+                None => (None, path),
+            };
+            let target = match parent {
+                Some(p) => root.pointer_mut(&pointer(p)),
+                None => Some(&mut *root),
+            };
+            match target.and_then(Value::as_object_mut) {
+                Some(obj) if !obj.contains_key(last) => {
+                    let number = serde_json::Number::from_f64(value).ok_or(e)?;
+                    obj.insert(last.to_string(), Value::Number(number));
+                    Ok(true)
+                }
+                _ => Err(e),
+            }
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// Parse `PATH=VALUE`.
 pub fn parse_assignment(text: &str) -> Result<(String, f64), PathError> {
     let (path, value) = text

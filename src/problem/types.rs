@@ -184,6 +184,21 @@ pub struct Vehicle {
     /// The stages, bottom first.
     #[serde(default)]
     pub stages: Vec<Stage>,
+    /// Masses dropped at an event without staging: a nose fairing, a control section.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub jettisons: Vec<Jettison>,
+}
+
+/// A mass dropped at an event (event `<name>_jettison`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Jettison {
+    /// Name, unique among stages, engines and jettisons.
+    pub name: String,
+    /// Mass dropped, kg (> 0); part of the lift-off mass.
+    pub mass_kg: f64,
+    /// When.
+    pub at: Trigger,
 }
 
 /// One stage.
@@ -406,6 +421,17 @@ pub struct Stop {
     /// The flight ends here whatever else happens, s after the start (default 10,000).
     #[serde(default = "default_max_time")]
     pub max_time_s: f64,
+    /// With `at: burnout`: after the last burnout (the insertion), coast this many orbital periods
+    /// of the insertion orbit, drag on, tracking the lowest altitude (default 0: stop at insertion).
+    #[serde(default)]
+    pub coast_orbits: f64,
+    /// "In orbit" means eccentricity below 1 and a perigee altitude at least this, m (default 100 km).
+    #[serde(default = "default_perigee_floor")]
+    pub orbit_perigee_floor_m: f64,
+}
+
+fn default_perigee_floor() -> f64 {
+    100_000.0
 }
 
 fn default_max_time() -> f64 {
@@ -417,6 +443,8 @@ impl Default for Stop {
         Stop {
             at: StopAt::default(),
             max_time_s: default_max_time(),
+            coast_orbits: 0.0,
+            orbit_perigee_floor_m: default_perigee_floor(),
         }
     }
 }

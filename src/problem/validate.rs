@@ -244,6 +244,21 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
         );
     }
     c.positive("stop.max_time_s", p.stop.max_time_s, 1e8, "s");
+    c.range("stop.coast_orbits", p.stop.coast_orbits, 0.0, 1e4, "orbits");
+    if p.stop.coast_orbits > 0.0 && p.stop.at != super::StopAt::Burnout {
+        c.push(
+            "stop.coast_orbits",
+            p.stop.coast_orbits,
+            "allowed: 0 unless stop.at is \"burnout\" (the coast starts at insertion)",
+        );
+    }
+    c.range(
+        "stop.orbit_perigee_floor_m",
+        p.stop.orbit_perigee_floor_m,
+        0.0,
+        1e8,
+        "m",
+    );
     c.issues
 }
 
@@ -299,9 +314,17 @@ fn vehicle(c: &mut Checker, p: &Problem) {
             claim(c, &format!("{sp}.engines.{ei}.name"), &e.name);
         }
     }
+    for (ji, j) in v.jettisons.iter().enumerate() {
+        claim(c, &format!("vehicle.jettisons.{ji}.name"), &j.name);
+    }
     let events = event_names(p);
     for (si, s) in v.stages.iter().enumerate() {
         stage(c, p, si, s, &events, &known_table);
+    }
+    for (ji, j) in v.jettisons.iter().enumerate() {
+        let jp = format!("vehicle.jettisons.{ji}");
+        c.positive(&format!("{jp}.mass_kg"), j.mass_kg, 1e7, "kg");
+        trigger(c, &format!("{jp}.at"), &j.at, &events);
     }
     cycles(c, p);
 }
@@ -314,6 +337,9 @@ fn event_names(p: &Problem) -> BTreeSet<String> {
         .collect();
     if p.sequence.pitch_over.is_some() {
         out.insert("pitch_over".into());
+    }
+    for j in &p.vehicle.jettisons {
+        out.insert(format!("{}_jettison", j.name));
     }
     for s in &p.vehicle.stages {
         out.insert(format!("{}_separation", s.name));

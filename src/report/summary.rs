@@ -37,9 +37,12 @@ pub struct Summary {
     pub descent_max_dynamic_pressure_pa: Option<f64>,
     /// Largest deceleration after the first apogee, g.
     pub descent_max_deceleration_g: Option<f64>,
-    /// Lowest altitude after the first apogee, m (when tracked: orbit coasts).
+    /// Lowest altitude of the coast after insertion, m (with `stop.coast_orbits`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub min_altitude_after_apogee_m: Option<f64>,
+    pub coast_min_altitude_m: Option<f64>,
+    /// Osculating elements at insertion, the last burnout (with `stop.at: burnout`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub insertion: Option<Insertion>,
     /// Lift-off (or start) mass, kg.
     pub initial_mass_kg: f64,
     /// Payload mass, kg.
@@ -104,6 +107,19 @@ pub struct Eci {
     pub vz_m_s: f64,
 }
 
+/// The orbit at insertion.
+#[derive(Debug, Clone, Serialize)]
+pub struct Insertion {
+    /// Time of the last burnout, s.
+    pub time_s: f64,
+    /// Altitude there, m.
+    pub altitude_m: f64,
+    /// Eccentricity below 1 and perigee at least `stop.orbit_perigee_floor_m`.
+    pub in_orbit: bool,
+    /// The elements (J2000).
+    pub orbit: OrbitSummary,
+}
+
 /// Osculating elements.
 #[derive(Debug, Clone, Serialize)]
 pub struct OrbitSummary {
@@ -127,6 +143,21 @@ pub struct OrbitSummary {
     pub period_s: Option<f64>,
 }
 
+fn orbit_summary(el: &crate::orbit::Elements, mu: f64) -> OrbitSummary {
+    let bound = el.eccentricity < 1.0;
+    OrbitSummary {
+        semi_major_axis_m: el.semi_major_axis_m,
+        eccentricity: el.eccentricity,
+        inclination_deg: el.inclination_rad.to_degrees(),
+        raan_deg: el.raan_rad.to_degrees(),
+        arg_perigee_deg: el.arg_perigee_rad.to_degrees(),
+        true_anomaly_deg: el.true_anomaly_rad.to_degrees(),
+        perigee_altitude_m: el.perigee_altitude_m(),
+        apogee_altitude_m: bound.then(|| el.apogee_altitude_m()),
+        period_s: bound.then(|| el.period_s(mu)),
+    }
+}
+
 fn peak(p: &Peak) -> Option<f64> {
     p.value.is_finite().then_some(p.value)
 }
@@ -137,12 +168,12 @@ fn at<'a>(flight: &'a Flight, name: &str) -> Option<&'a EventRecord> {
 
 /// Build the summary of a flight.
 pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
+    let perigee_floor_m = flight.perigee_floor_m;
     let y = &flight.final_state;
     let model = &flight.model;
     let eci = model.j2000(flight.final_time_s, y);
     let el = model.elements(flight.final_time_s, y);
     let mu = model.env.gravity.mu_m3_s2;
-    let bound = el.eccentricity < 1.0;
     let apogee = at(flight, "apogee");
     let impact = at(flight, "impact");
     let tr = &flight.tracker;
@@ -161,10 +192,17 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
         max_axial_load_g: peak(&tr.max_axial_load),
         descent_max_dynamic_pressure_pa: peak(&tr.descent_max_q),
         descent_max_deceleration_g: peak(&tr.descent_max_deceleration),
-        min_altitude_after_apogee_m: tr
-            .track_min_altitude
-            .then(|| peak(&tr.min_altitude).map(|v| -v))
-            .flatten(),
+        coast_min_altitude_m: at(flight, "coast_end")
+            .and_then(|_| peak(&tr.min_altitude).map(|v| -v)),
+        insertion: at(flight, "insertion").map(|e| {
+            let el = model.elements(e.time_s, &e.state);
+            Insertion {
+                time_s: e.time_s,
+                altitude_m: e.altitude_m,
+                in_orbit: el.eccentricity < 1.0 && el.perigee_altitude_m() >= perigee_floor_m,
+                orbit: orbit_summary(&el, mu),
+            }
+        }),
         initial_mass_kg: flight
             .events
             .first()
@@ -190,17 +228,7 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
                 vz_m_s: eci.velocity_m_s.z,
             },
         },
-        orbit: OrbitSummary {
-            semi_major_axis_m: el.semi_major_axis_m,
-            eccentricity: el.eccentricity,
-            inclination_deg: el.inclination_rad.to_degrees(),
-            raan_deg: el.raan_rad.to_degrees(),
-            arg_perigee_deg: el.arg_perigee_rad.to_degrees(),
-            true_anomaly_deg: el.true_anomaly_rad.to_degrees(),
-            perigee_altitude_m: el.perigee_altitude_m(),
-            apogee_altitude_m: bound.then(|| el.apogee_altitude_m()),
-            period_s: bound.then(|| el.period_s(mu)),
-        },
+        orbit: orbit_summary(&el, mu),
         rhs_evaluations: flight.stats.rhs_evaluations,
         steps: flight.stats.steps,
         rejected_steps: flight.stats.rejected_steps,

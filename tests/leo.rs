@@ -1,0 +1,142 @@
+//! The target mission: the CubeSat-to-LEO optimisation, the coast that shows the perigee holds, and
+//! the SS-520-5 flight as flown.
+
+use std::path::Path;
+use std::process::Command;
+
+fn ascent(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+fn read_json(p: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(p).expect("file")).expect("json")
+}
+
+#[test]
+fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("leo");
+    let o = ascent(&[
+        "optimise",
+        "problems/leo_cubesat.json",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{text}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let opt = read_json(&out.join("optimum.json"));
+    assert_eq!(opt["status"], "converged");
+    assert_eq!(opt["verified"], true);
+    let payload = opt["design"]["vehicle.payload_mass_kg"]
+        .as_f64()
+        .expect("payload");
+    assert!(payload >= 3.0, "payload {payload} kg");
+    for c in opt["constraints"].as_array().expect("constraints") {
+        assert_eq!(c["satisfied"], true, "{c}");
+    }
+    let s = read_json(&out.join("summary.json"));
+    let ins = &s["insertion"];
+    assert_eq!(ins["in_orbit"], true);
+    assert!(
+        ins["orbit"]["perigee_altitude_m"]
+            .as_f64()
+            .expect("perigee")
+            >= 180_000.0 - 1.0
+    );
+    assert!(ins["orbit"]["eccentricity"].as_f64().expect("e") < 1.0);
+    assert!(s["max_axial_load_g"].as_f64().expect("g") <= 20.0 + 1e-4);
+    assert!(s["max_dynamic_pressure_pa"].as_f64().expect("q") <= 300_000.0 + 1.0);
+
+    // Re-fly the optimum and coast one day with drag: the perigee holds above 150 km.
+    let period = ins["orbit"]["period_s"].as_f64().expect("period");
+    let orbits = format!("stop.coast_orbits={}", 86_400.0 / period);
+    let coast = dir.path().join("coast");
+    let o = ascent(&[
+        "simulate",
+        out.join("problem_optimised.json").to_str().expect("p"),
+        "--out",
+        coast.to_str().expect("p"),
+        "--set",
+        &orbits,
+        "--set",
+        "stop.max_time_s=100000",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let c = read_json(&coast.join("summary.json"));
+    assert_eq!(c["status"], "burnout");
+    let lowest = c["coast_min_altitude_m"].as_f64().expect("lowest");
+    assert!(lowest > 150_000.0, "lowest altitude of the coast {lowest}");
+    assert!(c["final_state"]["time_s"].as_f64().expect("t") > 86_000.0);
+    assert!(c["orbit"]["perigee_altitude_m"].as_f64().expect("p") > 150_000.0);
+}
+
+#[test]
+fn ss520_5_reaches_the_orbit_tricom_1r_reached() {
+    // 187 x 2,012 km at 31 deg: perigee within 20 km, apogee within 200 km, inclination within 1 deg.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("ss");
+    let o = ascent(&[
+        "simulate",
+        "problems/ss520_5.json",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = read_json(&out.join("summary.json"));
+    let orbit = &s["insertion"]["orbit"];
+    let perigee = orbit["perigee_altitude_m"].as_f64().expect("perigee");
+    let apogee = orbit["apogee_altitude_m"].as_f64().expect("apogee");
+    let inc = orbit["inclination_deg"].as_f64().expect("inclination");
+    assert!((perigee - 187_000.0).abs() < 20_000.0, "perigee {perigee}");
+    assert!((apogee - 2_012_000.0).abs() < 200_000.0, "apogee {apogee}");
+    assert!((inc - 31.0).abs() < 1.0, "inclination {inc}");
+    // The mission as flown: 3 kg, lift-off about 2.6 t at thrust-to-weight about 7, from 276 m.
+    assert_eq!(s["payload_mass_kg"], 3.0);
+    let m0 = s["initial_mass_kg"].as_f64().expect("m0");
+    assert!((m0 - 2_600.0).abs() < 1.0, "{m0}");
+    let events = s["events"].as_array().expect("events");
+    let mass_of = |name: &str| {
+        events
+            .iter()
+            .find(|e| e["name"] == name)
+            .and_then(|e| e["mass_kg"].as_f64())
+            .expect(name)
+    };
+    // Jettisons and separations drop exactly their masses.
+    assert!((mass_of("motor1_burnout") - (2_600.0 - 1_698.0)).abs() < 1e-6);
+    assert!((mass_of("nose_fairing_jettison") - (2_600.0 - 1_698.0 - 30.0)).abs() < 1e-6);
+    assert!((mass_of("insertion") - 3.0).abs() < 1e-6);
+}
+
+#[test]
+fn the_fitted_ss520_5_file_is_its_own_least_squares_optimum() {
+    // Re-running the fit from the committed file stays where it is.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("fit");
+    let o = ascent(&[
+        "optimise",
+        "problems/ss520_5.json",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let opt = read_json(&out.join("optimum.json"));
+    assert!(
+        opt["objective"]["value"].as_f64().expect("f") < 0.01,
+        "{}",
+        opt["objective"]
+    );
+}
