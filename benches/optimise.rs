@@ -120,5 +120,28 @@ fn leo_cubesat(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gradient, reconstruction, leo_cubesat);
+fn pareto_sweep(c: &mut Criterion) {
+    use ascent::pareto::{self, SweepSpec};
+    let (v, spec) = load("problems/leo_cubesat.json");
+    let sweep = SweepSpec::parse("launch.elevation_deg=70:88:30").expect("sweep");
+    let mut g = c.benchmark_group("pareto");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(100));
+    g.bench_function("leo_cubesat 30-point elevation sweep, 2 threads", |b| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .expect("pool");
+        b.iter(|| {
+            pool.install(|| {
+                pareto::sweep(&v, "leo", &spec, &sweep, &|| {}, None)
+                    .expect("sweep")
+                    .len()
+            })
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, gradient, reconstruction, leo_cubesat, pareto_sweep);
 criterion_main!(benches);

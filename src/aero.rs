@@ -33,13 +33,16 @@ pub fn interpolate_clamped(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     if n == 0 {
         return 0.0;
     }
-    if x <= xs[0] {
+    if n == 1 || x.is_nan() || x <= xs[0] {
         return ys[0];
     }
     if x >= xs[n - 1] {
         return ys[n - 1];
     }
-    let i = xs[..n].partition_point(|&v| v <= x) - 1;
+    let i = xs[..n]
+        .partition_point(|&v| v <= x)
+        .saturating_sub(1)
+        .min(n - 2);
     let f = (x - xs[i]) / (xs[i + 1] - xs[i]);
     ys[i] + f * (ys[i + 1] - ys[i])
 }

@@ -122,6 +122,49 @@ pub fn flight_outputs(
         "events.csv",
         tables::csv_bytes(&tables::event_rows(flight)).map_err(|e| enc(&e))?,
     );
+    if !flight.tracker.samples.is_empty() {
+        use crate::report::plots;
+        let figures = [
+            (
+                "flight",
+                plots::flight_figure(name, flight),
+                "Characteristic curves, ground track and the altitude profile with the events",
+            ),
+            (
+                "atmosphere",
+                plots::atmosphere_figure(name, flight),
+                "The atmosphere along the flight",
+            ),
+            (
+                "launcher",
+                plots::launcher_figure(name, flight),
+                "The launcher: thrust, mass, Mach number, drag",
+            ),
+        ];
+        for (file, fig, _) in &figures {
+            out.add(
+                format!("{file}.svg"),
+                plots::render_svg(fig).map_err(|e| enc(&e))?.into_bytes(),
+            );
+            out.add(
+                format!("{file}.png"),
+                plots::render_png(fig).map_err(|e| enc(&e))?,
+            );
+        }
+        out.add(
+            "ground_track.kml",
+            crate::report::kml::kml(name, flight).into_bytes(),
+        );
+        let list: Vec<(String, &str)> = figures
+            .iter()
+            .map(|(f, _, c)| (format!("{f}.svg"), *c))
+            .collect();
+        let refs: Vec<(&str, &str)> = list.iter().map(|(f, c)| (f.as_str(), *c)).collect();
+        out.add(
+            "report.html",
+            crate::report::html::report(&s, &refs, "").into_bytes(),
+        );
+    }
     Ok((out, s))
 }
 
@@ -344,7 +387,8 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
 }
 
 /// `ascent gallery`: regenerate the committed outputs of the canonical runs in `results/`:
-/// the Aerobee reconstruction, the leo_cubesat optimum, the SS-520-5 flight and the reference orbit.
+/// the Aerobee reconstruction, the leo_cubesat optimum and its Pareto sweep of payload against
+/// launch elevation, the SS-520-5 flight and the reference orbit.
 pub fn gallery() -> Result<(String, i32), CommandError> {
     let mut lines = Vec::new();
     let mut code = 0;
@@ -354,6 +398,12 @@ pub fn gallery() -> Result<(String, i32), CommandError> {
         lines.push(text);
         code = code.max(c);
     }
+    let (text, c) = pareto(
+        Path::new("problems/leo_cubesat.json"),
+        &ParetoArgs::default(),
+    )?;
+    lines.push(text);
+    code = code.max(c);
     for name in ["ss520_5", "orbit_leo"] {
         let file = PathBuf::from(format!("problems/{name}.json"));
         let (text, ok) = simulate(&file, None, &[])?;
@@ -363,4 +413,223 @@ pub fn gallery() -> Result<(String, i32), CommandError> {
         }
     }
     Ok((lines.join("\n\n"), code))
+}
+
+/// Options of `ascent pareto`.
+#[derive(Debug, Clone, Default)]
+pub struct ParetoArgs {
+    /// `PATH=FROM:TO:COUNT` (default: the problem's `pareto` section).
+    pub sweep: Option<String>,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Threads.
+    pub threads: Option<usize>,
+    /// `--set` overrides.
+    pub sets: Vec<String>,
+}
+
+/// `ascent pareto`: sweep one input, re-optimising the rest at each point. Returns the human
+/// summary and the exit code (0 when every point converged and verified, 1 otherwise).
+pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandError> {
+    use crate::optimise::spec::OptimiseSpec;
+    use crate::pareto::{self, SweepSpec};
+    let name = file.display().to_string();
+    let overrides = parse_sets(&args.sets)?;
+    let (_, value) = problem::load(file, &overrides)?;
+    let section = value.get("optimise").cloned().ok_or_else(|| {
+        CommandError::Input(format!(
+            "{name}: `optimise`: missing; a sweep re-optimises the problem's design at each point"
+        ))
+    })?;
+    let spec: OptimiseSpec = serde_path_to_error::deserialize(&section).map_err(|e| {
+        CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner()))
+    })?;
+    let sweep = match (&args.sweep, value.get("pareto")) {
+        (Some(s), _) => SweepSpec::parse(s).map_err(CommandError::Input)?,
+        (None, Some(p)) => serde_path_to_error::deserialize(p).map_err(|e| {
+            CommandError::Input(format!("{name}: `pareto.{}`: {}", e.path(), e.inner()))
+        })?,
+        (None, None) => {
+            return Err(CommandError::Input(format!(
+                "{name}: no sweep: give --sweep PATH=FROM:TO:COUNT or a `pareto` section"
+            )))
+        }
+    };
+    let invalid = |issues| {
+        CommandError::from(ProblemError::Invalid {
+            file: name.clone(),
+            issues,
+        })
+    };
+    let issues = sweep.check(&value);
+    if !issues.is_empty() {
+        return Err(invalid(issues));
+    }
+    // The design must be valid at both ends of the sweep.
+    for v in [sweep.from, sweep.to] {
+        let mut at = value.clone();
+        let _ = problem::paths::set_number(&mut at, &sweep.path, v);
+        problem::from_value(&at, &name)?;
+    }
+    crate::optimise::design::DesignProblem::new(value.clone(), &name, &spec).map_err(invalid)?;
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = args.threads {
+        if t == 0 || t > 1024 {
+            return Err(CommandError::Input("--threads: allowed: 1 to 1024".into()));
+        }
+        builder = builder.num_threads(t);
+    }
+    let pool = builder
+        .build()
+        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))?;
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(sweep.count as u64),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let started = std::time::Instant::now();
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+    let points = pool
+        .install(|| {
+            pareto::sweep(
+                &value,
+                &name,
+                &spec,
+                &sweep,
+                &|| bar.inc(1),
+                Some(&INTERRUPTED),
+            )
+        })
+        .map_err(invalid)?;
+    let interrupted = INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst);
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+
+    // pareto.csv
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec![sweep.path.clone(), "objective".to_string()];
+    header.extend(
+        spec.variables
+            .iter()
+            .filter(|v| v.path != sweep.path)
+            .map(|v| v.path.clone()),
+    );
+    for c in &spec.constraints {
+        header.push(c.quantity.clone());
+        header.push(format!("{}_multiplier", c.quantity));
+    }
+    header.extend(
+        [
+            "status",
+            "verified",
+            "non_dominated",
+            "restarted",
+            "evaluations",
+        ]
+        .map(String::from),
+    );
+    let enc = |e: &dyn std::fmt::Display| CommandError::Run(format!("cannot encode outputs: {e}"));
+    w.write_record(&header).map_err(|e| enc(&e))?;
+    for p in &points {
+        let o = &p.optimum;
+        let mut row = vec![p.value.to_string(), o.objective.value.to_string()];
+        row.extend(
+            spec.variables
+                .iter()
+                .filter(|v| v.path != sweep.path)
+                .map(|v| {
+                    o.design
+                        .get(&v.path)
+                        .map_or(String::new(), |x| x.to_string())
+                }),
+        );
+        for c in &o.constraints {
+            row.push(c.value.to_string());
+            row.push(c.multiplier.to_string());
+        }
+        row.extend([
+            o.status.clone(),
+            o.verified.to_string(),
+            p.non_dominated.to_string(),
+            p.restarted.to_string(),
+            o.evaluations.to_string(),
+        ]);
+        w.write_record(&row).map_err(|e| enc(&e))?;
+    }
+    let csv_bytes = w.into_inner().map_err(|e| enc(&e))?;
+    let objective_name = match (&spec.objective.maximise, &spec.objective.minimise) {
+        (Some(q), _) => q.clone(),
+        (_, Some(q)) => q.clone(),
+        _ => "sum of squared residuals".into(),
+    };
+    let fig = crate::report::plots::pareto_figure(
+        &format!("{name}: {objective_name} against {}", sweep.path),
+        &sweep.path,
+        &objective_name,
+        &points,
+    );
+    let mut outputs = OutputSet::new();
+    outputs.add("pareto.csv", csv_bytes);
+    outputs.add(
+        "pareto.svg",
+        crate::report::plots::render_svg(&fig)
+            .map_err(|e| enc(&e))?
+            .into_bytes(),
+    );
+    outputs.add(
+        "pareto.png",
+        crate::report::plots::render_png(&fig).map_err(|e| enc(&e))?,
+    );
+    let mut md = format!(
+        "# Pareto sweep: {objective_name} against {}\n\nProblem `{name}`; {} points from {} to {}, every other design variable re-optimised at each (warm-started from the neighbour, restarted globally where that failed). {} of {} converged and verified; wall time {wall:.1} s.\n\n![Pareto front](pareto.png)\n\n| {} | {objective_name} | status | verified | non-dominated |\n|---|---|---|---|---|\n",
+        sweep.path,
+        sweep.count,
+        sweep.from,
+        sweep.to,
+        points.iter().filter(|p| p.ok()).count(),
+        points.len(),
+        sweep.path,
+    );
+    for p in &points {
+        md.push_str(&format!(
+            "| {:.4} | {:.4} | {} | {} | {} |\n",
+            p.value,
+            p.optimum.objective.value,
+            p.optimum.status,
+            if p.optimum.verified { "yes" } else { "no" },
+            if p.non_dominated { "yes" } else { "" }
+        ));
+    }
+    outputs.add("pareto.md", md.into_bytes());
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_dir(file).join("pareto"));
+    outputs
+        .commit(&dir)
+        .map_err(|e| CommandError::Run(format!("cannot write {}: {e}", dir.display())))?;
+    let ok = points.iter().filter(|p| p.ok()).count();
+    let best = points.iter().filter(|p| p.ok()).max_by(|a, b| {
+        a.optimum
+            .objective
+            .value
+            .total_cmp(&b.optimum.objective.value)
+    });
+    let text = format!(
+        "{name}: {ok} of {} points converged and verified in {wall:.1} s on {} threads{}\n  outputs in {}",
+        points.len(),
+        pool.current_num_threads(),
+        best.map_or(String::new(), |b| format!(
+            "; largest {objective_name} {:.4} at {} = {:.4}",
+            b.optimum.objective.value, sweep.path, b.value
+        )),
+        dir.display()
+    );
+    let code = if interrupted {
+        130
+    } else if ok == points.len() {
+        0
+    } else {
+        1
+    };
+    Ok((text, code))
 }

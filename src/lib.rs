@@ -14,6 +14,7 @@ pub mod gravity;
 pub mod integrate;
 pub mod optimise;
 pub mod orbit;
+pub mod pareto;
 pub mod problem;
 pub mod propulsion;
 pub mod report;

@@ -73,6 +73,24 @@ enum Command {
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
     },
+    /// Sweep one input (e.g. the launch elevation), re-optimising the rest at each point:
+    /// pareto.csv, pareto.svg, pareto.png, pareto.md.
+    Pareto {
+        /// The problem file (JSON) with an `optimise` section.
+        problem: PathBuf,
+        /// PATH=FROM:TO:COUNT, e.g. launch.elevation_deg=60:89:30 (default: the `pareto` section).
+        #[arg(long)]
+        sweep: Option<String>,
+        /// Output directory (default results/<problem stem>/pareto/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a number: --set launch.azimuth_deg=100.
+        #[arg(long = "set", value_name = "PATH=VALUE")]
+        set: Vec<String>,
+    },
     /// Regenerate results/: the canonical runs (Aerobee reconstruction, leo_cubesat optimum,
     /// SS-520-5 flight, reference orbit).
     Gallery,
@@ -167,6 +185,30 @@ fn main() -> ExitCode {
                 sets: set,
             };
             match commands::optimise(&problem, &args) {
+                Ok((text, code)) => {
+                    print_out(&text);
+                    ExitCode::from(code as u8)
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(e.exit_code() as u8)
+                }
+            }
+        }
+        Command::Pareto {
+            problem,
+            sweep,
+            out,
+            threads,
+            set,
+        } => {
+            let args = commands::ParetoArgs {
+                sweep,
+                out,
+                threads,
+                sets: set,
+            };
+            match commands::pareto(&problem, &args) {
                 Ok((text, code)) => {
                     print_out(&text);
                     ExitCode::from(code as u8)

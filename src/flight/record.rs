@@ -183,17 +183,22 @@ pub struct SegmentObserver<'a> {
     pub cfg: &'a Config,
 }
 
-/// The maximum of `f` on [a, b] by golden-section search, to a span of 1e-10 (b - a): (t, f(t)).
+/// The maximum of `f` on [a, b] by golden-section search, to a span of 1e-10 (b - a) or a few ulps
+/// of t: (t, f(t)).
 ///
 /// Kiefer (1953); the function is unimodal on a step that holds an interior peak.
 fn golden_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
     const INV_PHI: f64 = 0.618_033_988_749_894_8;
     let (mut a, mut b) = (a, b);
-    let tol = 1e-10 * (b - a);
+    // Never below a few ulps of the time itself, and at most 80 reductions: (0.618)^80 ~ 2e-17.
+    let tol = (1e-10 * (b - a)).max(4.0 * f64::EPSILON * a.abs().max(b.abs()));
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
     let (mut fc, mut fd) = (f(c), f(d));
-    while b - a > tol {
+    for _ in 0..80 {
+        if b - a <= tol {
+            break;
+        }
         if fc > fd {
             b = d;
             d = c;
@@ -260,5 +265,20 @@ impl StepObserver<8> for SegmentObserver<'_> {
                 self.tracker.next_sample += 1;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::golden_max;
+
+    #[test]
+    fn golden_section_finds_a_peak_and_ends_far_from_t_zero() {
+        let (t, f) = golden_max(&|t: f64| -(t - 2.3).powi(2) + 1.0, 0.0, 5.0);
+        assert!((t - 2.3).abs() < 1e-8 && (f - 1.0).abs() < 1e-12);
+        // A 10 ms step at t = 1e6 s: 1e-10 of it is below an ulp of t; the search still ends.
+        let peak = 1e6 + 0.004;
+        let (t, _) = golden_max(&|t: f64| -(t - peak).powi(2), 1e6, 1e6 + 0.01);
+        assert!((t - peak).abs() < 1e-6, "{t}");
     }
 }

@@ -318,3 +318,31 @@ where
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Tableau;
+
+    #[test]
+    fn tableau_rows_sum_to_their_nodes_and_weights_to_one() {
+        let rows: [&[f64]; 5] = [
+            &[Tableau::A21],
+            &Tableau::A3,
+            &Tableau::A4,
+            &Tableau::A5,
+            &Tableau::A6,
+        ];
+        for (i, row) in rows.iter().enumerate() {
+            let sum: f64 = row.iter().sum();
+            assert!(
+                (sum - Tableau::C[i + 1]).abs() < 1e-14,
+                "row {}: {sum}",
+                i + 2
+            );
+        }
+        assert!((Tableau::B.iter().sum::<f64>() - 1.0).abs() < 1e-14);
+        // b - b_hat sums to zero (both are consistent), and the dense weights sum to zero too.
+        assert!(Tableau::E.iter().sum::<f64>().abs() < 1e-14);
+        assert!(Tableau::D.iter().sum::<f64>().abs() < 1e-12);
+    }
+}

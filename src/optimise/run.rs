@@ -311,6 +311,13 @@ pub fn run(
         .to_string()
     } else if status == SqpStatus::Converged && !verified {
         "unverified".to_string()
+    } else if status != SqpStatus::Converged
+        && kkt
+            .max_violation
+            .is_some_and(|v| v > spec.sqp.constraint_tolerance)
+    {
+        // Stopped short at a point that violates the constraints: no feasible design was found.
+        format!("infeasible ({})", status.as_str())
     } else {
         status.as_str().to_string()
     };

@@ -172,7 +172,9 @@ pub fn load(file: &Path, overrides: &[(String, f64)]) -> Result<(Problem, Value)
         }
     }
     match from_value(&value, &name) {
-        Err(ProblemError::Field { path, message, .. }) if added.contains(&path) => {
+        Err(ProblemError::Field { path, message, .. })
+            if added.contains(&path) && message.starts_with("unknown field") =>
+        {
             // An added key the format does not know: the path does not exist.
             let (parent, part) = path
                 .rsplit_once('.')

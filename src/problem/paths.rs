@@ -120,6 +120,16 @@ fn missing(root: &Value, path: &str) -> PathError {
     }
 }
 
+/// A JSON number; whole numbers are written as integers, so that integer fields (step counts)
+/// still read.
+fn json_number(value: f64) -> Option<serde_json::Number> {
+    if value.fract() == 0.0 && value.abs() < 9.0e15 {
+        Some(serde_json::Number::from(value as i64))
+    } else {
+        serde_json::Number::from_f64(value)
+    }
+}
+
 /// The number at `path`.
 pub fn get_number(root: &Value, path: &str) -> Result<f64, PathError> {
     let v = root
@@ -151,13 +161,7 @@ pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), PathEr
             found: kind(v),
         });
     }
-    // Whole numbers are written as integers, so that integer fields (step counts) still read.
-    let number = if value.fract() == 0.0 && value.abs() < 9.0e15 {
-        Some(serde_json::Number::from(value as i64))
-    } else {
-        serde_json::Number::from_f64(value)
-    };
-    *v = number
+    *v = json_number(value)
         .map(Value::Number)
         .ok_or_else(|| PathError::BadValue {
             path: path.into(),
@@ -183,8 +187,10 @@ pub fn set_or_add_number(root: &mut Value, path: &str, value: f64) -> Result<boo
             };
             match target.and_then(Value::as_object_mut) {
                 Some(obj) if !obj.contains_key(last) => {
-                    let number = serde_json::Number::from_f64(value).ok_or(e)?;
-                    obj.insert(last.to_string(), Value::Number(number));
+                    obj.insert(
+                        last.to_string(),
+                        Value::Number(json_number(value).ok_or(e)?),
+                    );
                     Ok(true)
                 }
                 _ => Err(e),

@@ -56,6 +56,9 @@ pub struct Problem {
     /// The optimiser's section (read by `ascent optimise`); kept verbatim here.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub optimise: Option<serde_json::Value>,
+    /// The sweep of `ascent pareto` (read there); kept verbatim here.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto: Option<serde_json::Value>,
 }
 
 /// A launch site and launcher.

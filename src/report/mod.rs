@@ -5,6 +5,9 @@
 //! directory is atomic on POSIX file systems). A run killed part-way leaves the previous results
 //! as they were, never a truncated file.
 
+pub mod html;
+pub mod kml;
+pub mod plots;
 pub mod summary;
 pub mod tables;
 
@@ -45,6 +48,13 @@ impl OutputSet {
                 .tempfile_in(dir)?;
             tmp.write_all(bytes)?;
             tmp.as_file().sync_all()?;
+            // Temporary files are created private; results are ordinary readable files.
+            #[cfg(unix)]
+            {
+                use std::os::unix::fs::PermissionsExt;
+                tmp.as_file()
+                    .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+            }
             staged.push((tmp, dir.join(name)));
         }
         let mut out = Vec::with_capacity(staged.len());

@@ -1,0 +1,143 @@
+//! Hardening: arbitrary numbers in a valid problem never panic and every flight ends with a
+//! status; Ctrl-C stops an optimisation cleanly with the best point so far.
+
+use ascent::flight::{self, FlyOptions};
+use ascent::problem;
+use proptest::prelude::*;
+use serde_json::Value;
+use std::process::{Command, Stdio};
+
+/// Dotted paths of every number in a JSON value.
+fn numbers(v: &Value, prefix: String, out: &mut Vec<String>) {
+    match v {
+        Value::Number(_) => out.push(prefix),
+        Value::Object(m) => {
+            for (k, x) in m {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                numbers(x, p, out);
+            }
+        }
+        Value::Array(a) => {
+            for (i, x) in a.iter().enumerate() {
+                numbers(x, format!("{prefix}.{i}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+fn base(file: &str) -> (Value, Vec<String>) {
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(file).expect("file")).expect("json");
+    let mut paths = Vec::new();
+    numbers(&v, String::new(), &mut paths);
+    (v, paths)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, .. ProptestConfig::default() })]
+    /// Replace up to three numbers of a real problem by anything finite: it is refused with issues,
+    /// or it flies to a status, never a panic, within its step budget.
+    #[test]
+    fn arbitrary_numbers_never_panic(
+        file in prop::sample::select(vec!["problems/aerobee150a.json", "problems/leo_cubesat.json", "problems/orbit_leo.json"]),
+        picks in prop::collection::vec((any::<prop::sample::Index>(), prop_oneof![
+            -1e12..1e12f64, -10.0..10.0f64, Just(0.0), Just(-1.0), Just(1e300), Just(-1e300), Just(1e-300)
+        ]), 1..4),
+    ) {
+        let (mut v, paths) = base(file);
+        for (i, x) in &picks {
+            let p = i.get(&paths);
+            problem::paths::set_number(&mut v, p, *x).expect("path exists");
+        }
+        if let Ok(mut p) = problem::from_value(&v, "fuzz") {
+            p.integrator.max_steps = p.integrator.max_steps.min(20_000);
+            let f = flight::fly_with(&p, &FlyOptions { record: false, ..Default::default() });
+            if let Ok(f) = f {
+                prop_assert!(f.final_time_s.is_finite());
+                prop_assert!(f.stats.steps as usize <= p.integrator.max_steps + 1);
+            }
+        }
+    }
+}
+
+#[test]
+fn ctrl_c_stops_an_optimisation_with_its_best_point() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("int");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "optimise",
+            "problems/leo_cubesat.json",
+            "--out",
+            out.to_str().expect("p"),
+            "--threads",
+            "1",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(600));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(sent.success());
+    let status = child.wait().expect("ends");
+    assert_eq!(status.code(), Some(130), "exit status {status:?}");
+    let opt: Value =
+        serde_json::from_slice(&std::fs::read(out.join("optimum.json")).expect("written"))
+            .expect("json");
+    assert_eq!(opt["status"], "interrupted");
+    assert!(opt["design"]["vehicle.payload_mass_kg"].as_f64().is_some());
+    for f in ["summary.json", "history.csv", "problem_optimised.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+}
+
+#[test]
+fn a_killed_run_leaves_the_previous_results_intact() {
+    // A first complete run, then a second one killed at once: the first run's files stay whole.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("keep");
+    let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "simulate",
+            "problems/aerobee150a.json",
+            "--out",
+            out.to_str().expect("p"),
+        ])
+        .output()
+        .expect("runs");
+    assert!(o.status.success());
+    let before = std::fs::read(out.join("summary.json")).expect("summary");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "optimise",
+            "problems/leo_cubesat.json",
+            "--out",
+            out.to_str().expect("p"),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    child.kill().expect("killed");
+    let _ = child.wait();
+    assert_eq!(
+        std::fs::read(out.join("summary.json")).expect("summary"),
+        before
+    );
+    let stray: Vec<_> = std::fs::read_dir(&out)
+        .expect("dir")
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+}
