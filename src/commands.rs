@@ -109,6 +109,7 @@ pub fn flight_outputs(
     name: &str,
     flight: &flight::Flight,
     sha: &str,
+    extra_html: &str,
 ) -> Result<(OutputSet, summary::Summary), CommandError> {
     let s = summary::summarise(name, flight, sha);
     let mut out = OutputSet::new();
@@ -162,7 +163,7 @@ pub fn flight_outputs(
         let refs: Vec<(&str, &str)> = list.iter().map(|(f, c)| (f.as_str(), *c)).collect();
         out.add(
             "report.html",
-            crate::report::html::report(&s, &refs, "").into_bytes(),
+            crate::report::html::report(&s, &refs, extra_html).into_bytes(),
         );
     }
     Ok((out, s))
@@ -233,7 +234,7 @@ pub fn simulate(
     let flight = flight::fly_with(&problem, &FlyOptions::default())
         .map_err(|e| CommandError::Input(format!("{}: {e}", file.display())))?;
     let sha = problem_sha256(&value);
-    let (outputs, s) = flight_outputs(&problem.name, &flight, &sha)?;
+    let (outputs, s) = flight_outputs(&problem.name, &flight, &sha, "")?;
     let dir = out_dir.map_or_else(|| default_out_dir(file), Path::to_path_buf);
     outputs
         .commit(&dir)
@@ -261,27 +262,48 @@ pub struct OptimiseArgs {
     pub sets: Vec<String>,
 }
 
+/// The problem's `optimise` section, typed.
+fn optimise_spec(
+    name: &str,
+    value: &serde_json::Value,
+) -> Result<crate::optimise::spec::OptimiseSpec, CommandError> {
+    let section = value.get("optimise").ok_or_else(|| {
+        CommandError::Input(format!(
+            "{name}: `optimise`: missing; allowed: an object with variables, objective and constraints (docs/problem-format.md)"
+        ))
+    })?;
+    serde_path_to_error::deserialize(section)
+        .map_err(|e| CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner())))
+}
+
+/// A rayon pool of `threads` threads (default: one per core).
+fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CommandError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        if t == 0 || t > 1024 {
+            return Err(CommandError::Input(format!(
+                "--threads: found {t}; allowed: 1 to 1024"
+            )));
+        }
+        builder = builder.num_threads(t);
+    }
+    builder
+        .build()
+        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))
+}
+
 /// Set by Ctrl-C: the optimiser stops at its next iteration and writes what it has.
 pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// `ascent optimise`: returns the human summary and the exit code (0 converged and verified, 1 not,
 /// 130 interrupted).
 pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), CommandError> {
-    use crate::optimise::{design::DesignProblem, run, spec::OptimiseSpec};
+    use crate::optimise::{design::DesignProblem, run};
     let name = file.display().to_string();
     let overrides = parse_sets(&args.sets)?;
     let (problem, value) = problem::load(file, &overrides)?;
-    let section = value.get("optimise").cloned().ok_or_else(|| {
-        CommandError::Input(format!(
-            "{name}: `optimise`: missing; allowed: an object with variables, objective and constraints (docs/problem-format.md)"
-        ))
-    })?;
-    let spec: OptimiseSpec = serde_path_to_error::deserialize(&section).map_err(|e| {
-        CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner()))
-    })?;
-    if args.threads == Some(0) || args.threads.is_some_and(|t| t > 1024) {
-        return Err(CommandError::Input("--threads: allowed: 1 to 1024".into()));
-    }
+    let spec = optimise_spec(&name, &value)?;
+    let pool = thread_pool(args.threads)?;
     let invalid = |issues| {
         CommandError::from(ProblemError::Invalid {
             file: name.clone(),
@@ -309,13 +331,6 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     );
     let mut design = design.with_progress(bar.clone());
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        builder = builder.num_threads(t);
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))?;
     let started = std::time::Instant::now();
     let mut outcome =
         pool.install(|| run::run(&mut design, &spec, method, seed, budget, Some(&INTERRUPTED)));
@@ -328,7 +343,12 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     let flight = flight::fly_with(&p_opt, &FlyOptions::default())
         .map_err(|e| CommandError::Run(e.to_string()))?;
     let sha = problem_sha256(&v_opt);
-    let (mut outputs, s) = flight_outputs(&p_opt.name, &flight, &sha)?;
+    let (mut outputs, s) = flight_outputs(
+        &p_opt.name,
+        &flight,
+        &sha,
+        &crate::report::html::optimum_table(&outcome.optimum),
+    )?;
     let enc = |e: &dyn std::fmt::Display| CommandError::Run(format!("cannot encode outputs: {e}"));
     outputs.add(
         "optimum.json",
@@ -431,19 +451,11 @@ pub struct ParetoArgs {
 /// `ascent pareto`: sweep one input, re-optimising the rest at each point. Returns the human
 /// summary and the exit code (0 when every point converged and verified, 1 otherwise).
 pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandError> {
-    use crate::optimise::spec::OptimiseSpec;
     use crate::pareto::{self, SweepSpec};
     let name = file.display().to_string();
     let overrides = parse_sets(&args.sets)?;
     let (_, value) = problem::load(file, &overrides)?;
-    let section = value.get("optimise").cloned().ok_or_else(|| {
-        CommandError::Input(format!(
-            "{name}: `optimise`: missing; a sweep re-optimises the problem's design at each point"
-        ))
-    })?;
-    let spec: OptimiseSpec = serde_path_to_error::deserialize(&section).map_err(|e| {
-        CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner()))
-    })?;
+    let spec = optimise_spec(&name, &value)?;
     let sweep = match (&args.sweep, value.get("pareto")) {
         (Some(s), _) => SweepSpec::parse(s).map_err(CommandError::Input)?,
         (None, Some(p)) => serde_path_to_error::deserialize(p).map_err(|e| {
@@ -472,16 +484,7 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
         problem::from_value(&at, &name)?;
     }
     crate::optimise::design::DesignProblem::new(value.clone(), &name, &spec).map_err(invalid)?;
-    let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        if t == 0 || t > 1024 {
-            return Err(CommandError::Input("--threads: allowed: 1 to 1024".into()));
-        }
-        builder = builder.num_threads(t);
-    }
-    let pool = builder
-        .build()
-        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))?;
+    let pool = thread_pool(args.threads)?;
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(sweep.count as u64),
         indicatif::ProgressDrawTarget::stderr(),

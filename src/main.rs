@@ -114,15 +114,12 @@ fn print_out(text: &str) {
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
 }
 
-fn finish(result: Result<(String, bool), CommandError>) -> ExitCode {
+/// Print a command's text and turn its outcome into the process exit code.
+fn finish(result: Result<(String, i32), CommandError>) -> ExitCode {
     match result {
-        Ok((text, ok)) => {
+        Ok((text, code)) => {
             print_out(&text);
-            if ok {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            }
+            ExitCode::from(code.clamp(0, 255) as u8)
         }
         Err(e) => {
             eprintln!("error: {e}");
@@ -151,16 +148,10 @@ fn main() -> ExitCode {
                 AtmosphereArg::Us76Hybrid => AtmosphereKind::Us76Hybrid,
                 AtmosphereArg::Tewari => AtmosphereKind::Tewari,
             };
-            match commands::atmosphere(kind, from_km, to_km, step_km) {
-                Ok(csv) => {
-                    print_out(csv.trim_end());
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(e.exit_code() as u8)
-                }
-            }
+            finish(
+                commands::atmosphere(kind, from_km, to_km, step_km)
+                    .map(|csv| (csv.trim_end().to_string(), 0)),
+            )
         }
         Command::Optimise {
             problem,
@@ -184,16 +175,7 @@ fn main() -> ExitCode {
                 max_evaluations,
                 sets: set,
             };
-            match commands::optimise(&problem, &args) {
-                Ok((text, code)) => {
-                    print_out(&text);
-                    ExitCode::from(code as u8)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(e.exit_code() as u8)
-                }
-            }
+            finish(commands::optimise(&problem, &args))
         }
         Command::Pareto {
             problem,
@@ -208,29 +190,11 @@ fn main() -> ExitCode {
                 threads,
                 sets: set,
             };
-            match commands::pareto(&problem, &args) {
-                Ok((text, code)) => {
-                    print_out(&text);
-                    ExitCode::from(code as u8)
-                }
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(e.exit_code() as u8)
-                }
-            }
+            finish(commands::pareto(&problem, &args))
         }
-        Command::Gallery => match commands::gallery() {
-            Ok((text, code)) => {
-                print_out(&text);
-                ExitCode::from(code as u8)
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(e.exit_code() as u8)
-            }
-        },
-        Command::Simulate { problem, out, set } => {
-            finish(commands::simulate(&problem, out.as_deref(), &set))
-        }
+        Command::Gallery => finish(commands::gallery()),
+        Command::Simulate { problem, out, set } => finish(
+            commands::simulate(&problem, out.as_deref(), &set).map(|(t, ok)| (t, i32::from(!ok))),
+        ),
     }
 }

@@ -18,6 +18,14 @@ pub enum Pointing {
         /// Heading from north, rad.
         heading_rad: f64,
     },
+    /// At angles from the velocity: t = cos e cos m u_v + sin e cos m u_phi + sin m u_A
+    /// (models.md §1.1, the seed's Eq. 14).
+    Relative {
+        /// epsilon, in the vertical plane toward up, rad.
+        epsilon_rad: f64,
+        /// mu, toward the right of the velocity, rad.
+        mu_rad: f64,
+    },
     /// Pitch and heading of the local horizon when the stage becomes the lowest, then held in
     /// inertial space.
     Inertial {
@@ -129,6 +137,10 @@ impl Vehicle {
                     ThrustMode::Inertial => Pointing::Inertial {
                         pitch_rad,
                         heading_rad,
+                    },
+                    ThrustMode::Relative => Pointing::Relative {
+                        epsilon_rad: td.epsilon_deg.to_radians(),
+                        mu_rad: td.mu_deg.to_radians(),
                     },
                 },
             });

@@ -104,6 +104,34 @@ fn powered_ascent_agrees_with_the_cartesian_formulation() {
 }
 
 #[test]
+fn thrust_off_the_velocity_agrees_with_the_cartesian_formulation() {
+    // The paper's thrust angles epsilon and mu put thrust on the normal and side axes, a_n and a_s
+    // of the spherical equations: the Cartesian twin checks their signs and projections.
+    let mut p = load("aerobee150a.json");
+    p.vehicle.stages[1].thrust_direction.mode = problem::ThrustMode::Relative;
+    p.vehicle.stages[1].thrust_direction.epsilon_deg = 8.0;
+    p.vehicle.stages[1].thrust_direction.mu_deg = -5.0;
+    let (model, mut cfg, _) = Model::new(&p).expect("model");
+    cfg.on_rail = false;
+    cfg.lowest = 1;
+    cfg.ignited_at = vec![None, Some(0.0)];
+    let delta = 37.6_f64.to_radians();
+    let y0 = SphericalState::from([
+        model.env.shape.radius_m(delta) + 2_000.0,
+        delta,
+        -1.3,
+        500.0,
+        60_f64.to_radians(),
+        80_f64.to_radians(),
+        600.0,
+        0.0,
+    ]);
+    let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
+    let d = (r_s - r_c).norm();
+    assert!(d < 1e-2, "thrust at epsilon, mu: {d} m");
+}
+
+#[test]
 fn coasting_orbit_agrees_with_the_cartesian_formulation() {
     let p = load("orbit_leo.json");
     let (model, cfg, y0) = Model::new(&p).expect("model");

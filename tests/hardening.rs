@@ -141,3 +141,35 @@ fn a_killed_run_leaves_the_previous_results_intact() {
         .collect();
     assert!(stray.is_empty(), "{stray:?}");
 }
+
+#[test]
+fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("p");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "pareto",
+            "problems/leo_cubesat.json",
+            "--sweep",
+            "launch.elevation_deg=70:88:30",
+            "--out",
+            out.to_str().expect("p"),
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("starts");
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill")
+        .success());
+    let status = child.wait().expect("ends");
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");
+    let rows = text.lines().count() - 1;
+    assert!((1..30).contains(&rows), "{rows} rows");
+    assert!(text.contains("interrupted") || rows < 30);
+    assert!(out.join("pareto.png").exists());
+}

@@ -1,19 +1,8 @@
 //! The target mission: the CubeSat-to-LEO optimisation, the coast that shows the perigee holds, and
 //! the SS-520-5 flight as flown.
 
-use std::path::Path;
-use std::process::Command;
-
-fn ascent(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn read_json(p: &Path) -> serde_json::Value {
-    serde_json::from_slice(&std::fs::read(p).expect("file")).expect("json")
-}
+mod common;
+use common::*;
 
 #[test]
 fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {

@@ -1,24 +1,13 @@
 //! `ascent optimise`: the Aerobee 150A reconstruction, determinism, a constrained design, errors.
 
+mod common;
+use common::*;
+
 use ascent::optimise::design::DesignProblem;
 use ascent::optimise::gradient::{differences, Scheme};
 use ascent::optimise::nlp::{Nlp, Scaling};
 use ascent::optimise::spec::OptimiseSpec;
 use serde_json::Value;
-use std::path::Path;
-use std::process::Command;
-
-fn ascent(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_slice(&std::fs::read(p).expect("file")).expect("json")
-}
-
 #[test]
 fn the_aerobee_reconstruction_fits_the_elevation() {
     let dir = tempfile::tempdir().expect("tmp");

@@ -1,15 +1,10 @@
 //! Reports: the figures parse (SVG as XML, PNG decodes) with their series, the KML and the HTML
 //! report are there; a small Pareto sweep verifies every feasible point and marks the best.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
+use common::*;
 
-fn ascent(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+use std::path::Path;
 
 fn svg_polylines(path: &Path) -> usize {
     let text = std::fs::read_to_string(path).expect("svg");

@@ -1,9 +1,11 @@
 //! `ascent simulate`: the Aerobee 150A flight 4.65GI, the reference runs, and the command line.
 
+mod common;
+use common::*;
+
 use ascent::flight::{self, FlightStatus, FlyOptions};
 use ascent::problem::{self, Method};
 use std::path::Path;
-use std::process::Command;
 
 fn aerobee(overrides: &[(&str, f64)]) -> problem::Problem {
     let o: Vec<(String, f64)> = overrides.iter().map(|(p, v)| (p.to_string(), *v)).collect();
@@ -190,13 +192,6 @@ fn stops_at_apogee_or_burnout_when_asked() {
 }
 
 // ---- the command line ----
-
-fn ascent(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
 
 #[test]
 fn simulate_writes_summary_trajectory_and_events() {
@@ -435,4 +430,44 @@ fn atmosphere_prints_its_table() {
     assert_eq!(text.lines().count(), 12);
     let bad = ascent(&["atmosphere", "--step-km", "0"]);
     assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn thrust_angles_from_the_velocity_steer_as_they_should() {
+    let fly = |eps: f64, mu: f64, mode: problem::ThrustMode| {
+        let mut p = aerobee(&[]);
+        let td = &mut p.vehicle.stages[1].thrust_direction;
+        td.mode = mode;
+        td.epsilon_deg = eps;
+        td.mu_deg = mu;
+        let f = flight::fly_with(
+            &p,
+            &FlyOptions {
+                record: false,
+                ..Default::default()
+            },
+        )
+        .expect("flies");
+        let b = f
+            .event("sustainer_engine_burnout")
+            .expect("burnout")
+            .clone();
+        (
+            f.event("apogee").expect("apogee").altitude_m,
+            b.state[4],
+            b.state[5],
+        )
+    };
+    let (h_v, phi_v, a_v) = fly(0.0, 0.0, problem::ThrustMode::Velocity);
+    let (h_0, phi_0, a_0) = fly(0.0, 0.0, problem::ThrustMode::Relative);
+    assert!(
+        ((h_0 - h_v) / h_v).abs() < 1e-12
+            && (phi_0 - phi_v).abs() < 1e-12
+            && (a_0 - a_v).abs() < 1e-12
+    );
+    // Pitched up, the flight-path angle at burnout is higher; yawed right, the heading larger.
+    let (_, phi_up, _) = fly(3.0, 0.0, problem::ThrustMode::Relative);
+    assert!(phi_up > phi_v + 1e-3, "{phi_up} vs {phi_v}");
+    let (_, _, a_right) = fly(0.0, 3.0, problem::ThrustMode::Relative);
+    assert!(a_right > a_v + 1e-3, "{a_right} vs {a_v}");
 }

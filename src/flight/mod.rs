@@ -360,6 +360,12 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         track_min_altitude: false,
         ..Default::default()
     };
+    if options.record {
+        // Rows for the whole flight up front, so the step loop does not allocate (more only if
+        // the events outnumber this margin).
+        let rows = (problem.stop.max_time_s / ig.output_interval_s).min(2e6) as usize;
+        tracker.samples.reserve(rows + 64);
+    }
     let mut st = State {
         model: &model,
         cfg,

@@ -294,6 +294,24 @@ impl Model {
                 pitch_rad,
                 heading_rad,
             }) => frames::direction_enu(pitch_rad, heading_rad),
+            Some(Pointing::Relative {
+                epsilon_rad,
+                mu_rad,
+            }) if speed > 0.0 => {
+                // u_phi and u_A from u_v = (cos phi sin A, cos phi cos A, sin phi).
+                let horizontal = u_v.x.hypot(u_v.y);
+                let (sa, ca) = if horizontal > 0.0 {
+                    (u_v.x / horizontal, u_v.y / horizontal)
+                } else {
+                    (0.0, 1.0)
+                };
+                let (sp, cp) = (u_v.z, horizontal);
+                let u_phi = Vector3::new(-sp * sa, -sp * ca, cp);
+                let u_a = Vector3::new(ca, -sa, 0.0);
+                let (se, ce) = epsilon_rad.sin_cos();
+                let (sm, cm) = mu_rad.sin_cos();
+                u_v * (ce * cm) + u_phi * (se * cm) + u_a * sm
+            }
             Some(Pointing::Inertial { .. }) => match cfg.inertial_direction {
                 Some(d) => LocalHorizon::new(delta, lon + self.theta_rad(t)).to_local(&d),
                 None => u_v,

@@ -32,28 +32,22 @@ pub trait Nlp: Sync {
     fn evaluate(&self, x: &[f64]) -> Option<Point>;
 }
 
+/// Each constraint's violation: |c| for equalities, max(c, 0) for inequalities.
+pub fn violations<'a>(kinds: &'a [Kind], c: &'a [f64]) -> impl Iterator<Item = f64> + 'a {
+    kinds.iter().zip(c).map(|(k, &v)| match k {
+        Kind::Equal => v.abs(),
+        Kind::AtMost => v.max(0.0),
+    })
+}
+
 /// The largest violation of a point's constraints.
 pub fn max_violation(kinds: &[Kind], c: &[f64]) -> f64 {
-    kinds
-        .iter()
-        .zip(c)
-        .map(|(k, &v)| match k {
-            Kind::Equal => v.abs(),
-            Kind::AtMost => v.max(0.0),
-        })
-        .fold(0.0, f64::max)
+    violations(kinds, c).fold(0.0, f64::max)
 }
 
 /// The L1 norm of a point's violations.
 pub fn l1_violation(kinds: &[Kind], c: &[f64]) -> f64 {
-    kinds
-        .iter()
-        .zip(c)
-        .map(|(k, &v)| match k {
-            Kind::Equal => v.abs(),
-            Kind::AtMost => v.max(0.0),
-        })
-        .sum()
+    violations(kinds, c).sum()
 }
 
 /// The map between a program's variables and the unit box the optimisers work in:

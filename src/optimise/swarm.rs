@@ -58,14 +58,7 @@ pub fn penalised_cost(p: Option<&Point>, kinds: &[Kind], rho: f64, f_scale: f64)
     match p {
         None => FAILED_COST,
         Some(p) => {
-            let v: Vec<f64> = kinds
-                .iter()
-                .zip(&p.c)
-                .map(|(k, &c)| match k {
-                    Kind::Equal => c.abs(),
-                    Kind::AtMost => c.max(0.0),
-                })
-                .collect();
+            let v: Vec<f64> = super::nlp::violations(kinds, &p.c).collect();
             let cost = p.f / f_scale
                 + rho * (v.iter().sum::<f64>() + v.iter().map(|x| x * x).sum::<f64>());
             if cost.is_finite() {

@@ -233,9 +233,9 @@ pub struct Stage {
 #[serde(deny_unknown_fields)]
 pub struct ThrustDirection {
     /// `velocity` (default: along the relative velocity, the zero-lift gravity turn), `local` (pitch
-    /// and heading held in the local horizon) or `inertial` (the pitch and heading of the local
+    /// and heading held in the local horizon), `inertial` (the pitch and heading of the local
     /// horizon when this stage becomes the lowest, then held fixed in inertial space: a
-    /// spin-stabilised stage).
+    /// spin-stabilised stage) or `relative` (at the angles epsilon and mu from the velocity).
     #[serde(default)]
     pub mode: ThrustMode,
     /// Pitch above the local horizontal, deg (modes `local` and `inertial`).
@@ -244,6 +244,13 @@ pub struct ThrustDirection {
     /// Heading from north, clockwise, deg (modes `local` and `inertial`).
     #[serde(default)]
     pub heading_deg: f64,
+    /// Mode `relative`: the paper's thrust angle epsilon, from the velocity toward the up side of
+    /// the vertical plane, deg.
+    #[serde(default)]
+    pub epsilon_deg: f64,
+    /// Mode `relative`: the paper's thrust angle mu, from the velocity toward its right, deg.
+    #[serde(default)]
+    pub mu_deg: f64,
 }
 
 /// Thrust direction modes.
@@ -257,6 +264,8 @@ pub enum ThrustMode {
     Local,
     /// Fixed in inertial space.
     Inertial,
+    /// At angles epsilon and mu from the velocity (the seed paper's Eq. 14).
+    Relative,
 }
 
 /// An engine or motor.

@@ -404,6 +404,20 @@ fn stage(
         360.0,
         "deg",
     );
+    c.range(
+        &format!("{sp}.thrust_direction.epsilon_deg"),
+        td.epsilon_deg,
+        -90.0,
+        90.0,
+        "deg",
+    );
+    c.range(
+        &format!("{sp}.thrust_direction.mu_deg"),
+        td.mu_deg,
+        -90.0,
+        90.0,
+        "deg",
+    );
     for (ei, e) in s.engines.iter().enumerate() {
         engine(c, &format!("{sp}.engines.{ei}"), e, events);
     }

@@ -131,3 +131,58 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
     out.push_str("</body>\n</html>\n");
     out
 }
+
+/// The optimiser's result as an HTML section: status, objective, design and constraints.
+pub fn optimum_table(o: &crate::optimise::run::Optimum) -> String {
+    let mut out = String::from("<h2>Optimum</h2>\n<table>\n");
+    row(
+        &mut out,
+        "status",
+        format!(
+            "{} ({})",
+            o.status,
+            if o.verified {
+                "verified"
+            } else {
+                "not verified"
+            }
+        ),
+    );
+    row(
+        &mut out,
+        "method",
+        format!(
+            "{}, {} iterations, {} flights, seed {}",
+            o.method, o.iterations, o.evaluations, o.seed
+        ),
+    );
+    row(
+        &mut out,
+        &format!("objective ({})", o.objective.kind),
+        format!(
+            "{} {}",
+            o.objective.value,
+            o.objective.quantity.clone().unwrap_or_default()
+        ),
+    );
+    for (path, value) in &o.design {
+        row(&mut out, path, format!("{value}"));
+    }
+    out.push_str("</table>\n");
+    if !o.constraints.is_empty() {
+        out.push_str("<table>\n<tr><th>constraint</th><th>value</th><th>bound</th><th>multiplier</th><th>satisfied</th></tr>\n");
+        for c in &o.constraints {
+            out.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td><td>{} {}</td><td>{:.4e}</td><td>{}</td></tr>\n",
+                escape(&c.quantity),
+                c.value,
+                escape(c.op.symbol()),
+                c.bound,
+                c.multiplier,
+                if c.satisfied { "yes" } else { "no" }
+            ));
+        }
+        out.push_str("</table>\n");
+    }
+    out
+}
