@@ -504,6 +504,7 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
             tracker: &mut tracker,
             model: &model,
             cfg: &cfg,
+            last: None,
         };
         let outcome = match ig.method {
             Method::Dopri5 => integrate::dopri5(

@@ -181,6 +181,8 @@ pub struct SegmentObserver<'a> {
     pub model: &'a Model,
     /// The segment's configuration.
     pub cfg: &'a Config,
+    /// The forces at the end of the previous step (the start of the next one).
+    pub last: Option<(f64, Forces)>,
 }
 
 /// The maximum of `f` on [a, b] by golden-section search, to a span of 1e-10 (b - a) or a few ulps
@@ -222,12 +224,12 @@ impl StepObserver<8> for SegmentObserver<'_> {
         let (t0, t1) = (step.t_start(), step.t_end());
         let tm = 0.5 * (t0 + t1);
         let eval = |t: f64| self.model.spherical_rhs(self.cfg, t, &step.eval(t)).1;
-        let (f0, fm, f1) = (eval(t0), eval(tm), eval(t1));
-        self.tracker.offer(&f0, t0);
-        self.tracker.offer(&fm, tm);
-        self.tracker.offer(&f1, t1);
-        // A step whose quantity rises at its start and falls at its end holds an interior peak:
-        // locate it on the interpolant (the peak is then smooth in the inputs, as constraints need).
+        let f0 = match self.last {
+            Some((t, f)) if t == t0 => f,
+            _ => eval(t0),
+        };
+        let (fm, f1) = (eval(tm), eval(t1));
+        // Which running record each quantity is offered to (descent records after the ascent).
         let quantities: [fn(&Forces) -> f64; 5] = [
             |f| f.dynamic_pressure_pa,
             |f| f.mach,
@@ -235,11 +237,34 @@ impl StepObserver<8> for SegmentObserver<'_> {
             |f| -f.axial_load_g,
             |f| -f.altitude_m,
         ];
-        let delta = 1e-6 * (t1 - t0);
-        for (i, q) in quantities.iter().enumerate() {
-            if i == 4 && !self.tracker.track_min_altitude {
-                continue;
+        let tr = &*self.tracker;
+        let record_of = |i: usize| -> Option<f64> {
+            match (i, tr.descending) {
+                (0, false) => Some(tr.max_q.value),
+                (0, true) => Some(tr.descent_max_q.value),
+                (1, false) => Some(tr.max_mach.value),
+                (2, false) => Some(tr.max_axial_load.value),
+                (3, true) => Some(tr.descent_max_deceleration.value),
+                (4, _) if tr.track_min_altitude => Some(tr.min_altitude.value),
+                _ => None,
             }
+        };
+        // A step can raise a record only if one of its three samples is within reach of it.
+        let candidates: Vec<usize> = (0..quantities.len())
+            .filter(|&i| {
+                let q = quantities[i];
+                let top = q(&f0).max(q(&fm)).max(q(&f1));
+                record_of(i).is_some_and(|r| top >= r - 1e-9 * r.abs())
+            })
+            .collect();
+        self.tracker.offer(&f0, t0);
+        self.tracker.offer(&fm, tm);
+        self.tracker.offer(&f1, t1);
+        // A step whose quantity rises at its start and falls at its end holds an interior peak:
+        // locate it on the interpolant (the peak is then smooth in the inputs, as constraints need).
+        let delta = 1e-6 * (t1 - t0);
+        for i in candidates {
+            let q = quantities[i];
             if (t1 - t0) <= 0.0 || q(&fm) < q(&f0).max(q(&f1)) - 0.5 * (q(&f0) - q(&f1)).abs() {
                 continue;
             }
@@ -251,6 +276,7 @@ impl StepObserver<8> for SegmentObserver<'_> {
                 self.tracker.offer(&f, t);
             }
         }
+        self.last = Some((t1, f1));
         if self.tracker.record {
             loop {
                 let t = self.tracker.next_sample as f64 * self.tracker.interval_s;
