@@ -59,18 +59,19 @@ fn gradient(c: &mut Criterion) {
     g.finish();
 }
 
-fn reconstruction(c: &mut Criterion) {
-    let (v, spec) = aerobee();
+/// Bench a whole `optimise` run of a problem file on 2 threads (it must converge and verify).
+fn whole_run(c: &mut Criterion, file: &str, label: &str, samples: usize, seconds: u64) {
+    let (v, spec) = load(file);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("pool");
     let mut g = c.benchmark_group("optimise");
-    g.sample_size(20);
-    g.measurement_time(Duration::from_secs(5));
-    g.bench_function("aerobee reconstruction (auto), 2 threads", |b| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
-            .build()
-            .expect("pool");
+    g.sample_size(samples);
+    g.measurement_time(Duration::from_secs(seconds));
+    g.bench_function(label, |b| {
         b.iter(|| {
-            let mut design = DesignProblem::new(v.clone(), "aerobee", &spec).expect("design");
+            let mut design = DesignProblem::new(v.clone(), file, &spec).expect("design");
             let out = pool.install(|| {
                 run::run(
                     &mut design,
@@ -88,36 +89,24 @@ fn reconstruction(c: &mut Criterion) {
     g.finish();
 }
 
-fn leo_cubesat(c: &mut Criterion) {
-    let (v, spec) = load("problems/leo_cubesat.json");
-    let mut g = c.benchmark_group("optimise");
-    g.sample_size(10);
-    g.measurement_time(Duration::from_secs(15));
-    g.bench_function(
-        "leo_cubesat from the committed file (auto), 2 threads",
-        |b| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(2)
-                .build()
-                .expect("pool");
-            b.iter(|| {
-                let mut design = DesignProblem::new(v.clone(), "leo", &spec).expect("design");
-                let out = pool.install(|| {
-                    run::run(
-                        &mut design,
-                        &spec,
-                        spec.method,
-                        spec.seed,
-                        spec.max_evaluations,
-                        None,
-                    )
-                });
-                assert!(out.success);
-                out.optimum.evaluations
-            })
-        },
+fn reconstruction(c: &mut Criterion) {
+    whole_run(
+        c,
+        "problems/aerobee150a.json",
+        "aerobee reconstruction (auto), 2 threads",
+        20,
+        5,
     );
-    g.finish();
+}
+
+fn leo_cubesat(c: &mut Criterion) {
+    whole_run(
+        c,
+        "problems/leo_cubesat.json",
+        "leo_cubesat from the committed file (auto), 2 threads",
+        10,
+        15,
+    );
 }
 
 fn pareto_sweep(c: &mut Criterion) {
