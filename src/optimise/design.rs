@@ -350,6 +350,14 @@ impl DesignProblem {
         })
     }
 
+    /// Fly design `x` at `tolerance_factor` and measure it: the measurement, the summary as JSON
+    /// and the problem as flown (for reading further quantities).
+    pub fn measure_at(&self, x: &[f64], tolerance_factor: f64) -> Option<(Measured, Value, Value)> {
+        let (f, s, v) = self.fly(x, tolerance_factor, false)?;
+        let m = self.measure(&f, &s, &v)?;
+        Some((m, serde_json::to_value(&s).ok()?, v))
+    }
+
     /// Check that every quantity the objective and constraints name exists in a summary.
     pub fn check_quantities(&self, s: &Summary, problem: &Value) -> Vec<Issue> {
         let Ok(sv) = serde_json::to_value(s) else {

@@ -1,7 +1,7 @@
 //! One optimisation run: the methods in order, the verification of the optimum, and the record of
 //! it all (`optimum.json`, `history.csv`).
 
-use super::design::{DesignProblem, Goal, Measured};
+use super::design::{DesignProblem, Goal};
 use super::nlp::{max_violation, Nlp, Scaling};
 use super::spec::{MethodChoice, Op, OptimiseSpec};
 use super::sqp::{sqp, HistoryRow, SqpOptions, SqpStatus};
@@ -151,7 +151,6 @@ pub fn run(
     stop: Option<&AtomicBool>,
 ) -> Outcome {
     let scaling = Scaling::of(design);
-    let n = scaling.lo.len();
     let file = design.file_values();
     let x0: Vec<f64> = spec
         .variables
@@ -185,27 +184,22 @@ pub fn run(
     };
     let mut multipliers = vec![0.0; design.constraints.len()];
     let kinds = design.kinds().to_vec();
-    let f_scale = design.evaluate(&x0).map_or(1.0, |p| p.f.abs().max(1.0));
-    // The merit function's noise: how much objective and constraints change when the start is
-    // re-flown 100 times tighter.
-    let noise = {
-        let at = |factor: f64| {
-            design
-                .fly(&x0, factor, false)
-                .and_then(|(f, s, v)| design.measure(&f, &s, &v))
-        };
-        match (at(1.0), at(0.01)) {
-            (Some(a), Some(b)) => {
-                let dc: f64 = a
-                    .scaled
-                    .iter()
-                    .zip(&b.scaled)
-                    .map(|(p, q)| (p - q).abs())
-                    .sum();
-                ((a.objective - b.objective).abs() / f_scale + dc).max(1e-15)
-            }
-            _ => 1e-9,
+    // The start at the run's tolerance and 100 times tighter: the objective's scale, and the merit
+    // function's noise (how much objective and constraints move between the two).
+    let start = design.measure_at(&x0, 1.0).map(|m| m.0);
+    let start_tight = design.measure_at(&x0, 0.01).map(|m| m.0);
+    let f_scale = start.as_ref().map_or(1.0, |m| m.objective.abs().max(1.0));
+    let noise = match (&start, &start_tight) {
+        (Some(a), Some(b)) => {
+            let dc: f64 = a
+                .scaled
+                .iter()
+                .zip(&b.scaled)
+                .map(|(p, q)| (p - q).abs())
+                .sum();
+            ((a.objective - b.objective).abs() / f_scale + dc).max(1e-15)
         }
+        _ => 1e-9,
     };
     if matches!(method, MethodChoice::Auto | MethodChoice::Swarm) {
         let budget = if method == MethodChoice::Swarm {
@@ -224,16 +218,22 @@ pub fn run(
             objective_scale: f_scale,
         };
         if let Ok(r) = swarm(design, opts) {
-            let start = design.evaluate(&scaling.to_x(&z));
-            let start_cost = penalised_cost(start.as_ref(), &kinds, opts.penalty, f_scale);
-            if r.cost < start_cost {
+            let start_point = start.as_ref().map(|m| super::nlp::Point {
+                f: m.objective,
+                c: m.scaled.clone(),
+            });
+            let start_cost = penalised_cost(start_point.as_ref(), &kinds, opts.penalty, f_scale);
+            let objective = if r.cost < start_cost {
                 z = r.z.clone();
-            }
+                design.evaluate(&scaling.to_x(&z)).map_or(f64::NAN, |p| p.f)
+            } else {
+                start_point.map_or(f64::NAN, |p| p.f)
+            };
             iterations = r.iterations as usize;
             history.push(HistoryRow {
                 iteration: 0,
                 evaluations: design.evaluations(),
-                objective: design.evaluate(&scaling.to_x(&z)).map_or(f64::NAN, |p| p.f),
+                objective,
                 max_violation: f64::NAN,
                 step_norm: 0.0,
                 merit: r.cost.min(start_cost),
@@ -270,15 +270,12 @@ pub fn run(
         }));
     }
     let x = scaling.to_x(&z);
-    let _ = n;
     // Verification: the run's tolerance and 100 times tighter.
-    let measure = |d: &DesignProblem, factor: f64| -> Option<Measured> {
-        let (f, s, v) = d.fly(&x, factor, false)?;
-        d.measure(&f, &s, &v)
-    };
-    let loose = measure(design, 1.0);
-    let tight = measure(design, 0.01);
-    let flights = design.evaluations() + 2;
+    let loose_run = design.measure_at(&x, 1.0);
+    let tight = design.measure_at(&x, 0.01).map(|m| m.0);
+    let loose = loose_run.as_ref().map(|m| m.0.clone());
+    // Flights: the optimisers', the two of the start and the two of the verification.
+    let flights = design.evaluations() + 4;
     let tol = spec.verify_tolerance;
     let (obj_diff, con_diff, viol_tight) = match (&loose, &tight) {
         (Some(a), Some(b)) => (
@@ -331,23 +328,20 @@ pub fn run(
         ),
         Goal::Fit(_) => ("fit", None),
     };
-    let fit = match (&design.goal, design.fly(&x, 1.0, false)) {
-        (Goal::Fit(terms), Some((_, s, v))) => {
-            let sv = serde_json::to_value(&s).unwrap_or_default();
-            terms
-                .iter()
-                .map(|(q, t, sg)| {
-                    let value = super::design::quantity(&sv, &v, q).unwrap_or(f64::NAN);
-                    FitRecord {
-                        quantity: q.clone(),
-                        target: *t,
-                        sigma: *sg,
-                        value,
-                        residual: (value - t) / sg,
-                    }
-                })
-                .collect()
-        }
+    let fit = match (&design.goal, &loose_run) {
+        (Goal::Fit(terms), Some((_, sv, v))) => terms
+            .iter()
+            .map(|(q, t, sg)| {
+                let value = super::design::quantity(sv, v, q).unwrap_or(f64::NAN);
+                FitRecord {
+                    quantity: q.clone(),
+                    target: *t,
+                    sigma: *sg,
+                    value,
+                    residual: (value - t) / sg,
+                }
+            })
+            .collect(),
         _ => Vec::new(),
     };
     let constraints = design
