@@ -5,7 +5,9 @@ use ascent::flight::{self, FlyOptions};
 use ascent::problem;
 use proptest::prelude::*;
 use serde_json::Value;
-use std::process::{Command, Stdio};
+
+mod common;
+use common::*;
 
 /// Dotted paths of every number in a JSON value.
 fn numbers(v: &Value, prefix: String, out: &mut Vec<String>) {
@@ -69,26 +71,16 @@ proptest! {
 fn ctrl_c_stops_an_optimisation_with_its_best_point() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("int");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args([
-            "optimise",
-            "problems/leo_cubesat.json",
-            "--out",
-            out.to_str().expect("p"),
-            "--threads",
-            "1",
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
+    let child = spawn_quiet(&[
+        "optimise",
+        "problems/leo_cubesat.json",
+        "--out",
+        out.to_str().expect("p"),
+        "--threads",
+        "1",
+    ]);
     std::thread::sleep(std::time::Duration::from_millis(600));
-    let sent = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill");
-    assert!(sent.success());
-    let status = child.wait().expect("ends");
+    let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "exit status {status:?}");
     let opt: Value =
         serde_json::from_slice(&std::fs::read(out.join("optimum.json")).expect("written"))
@@ -105,28 +97,22 @@ fn a_killed_run_leaves_the_previous_results_intact() {
     // A first complete run, then a second one killed at once: the first run's files stay whole.
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("keep");
-    let o = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args([
+    ascent_expecting(
+        &[
             "simulate",
             "problems/aerobee150a.json",
             "--out",
             out.to_str().expect("p"),
-        ])
-        .output()
-        .expect("runs");
-    assert!(o.status.success());
+        ],
+        0,
+    );
     let before = std::fs::read(out.join("summary.json")).expect("summary");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args([
-            "optimise",
-            "problems/leo_cubesat.json",
-            "--out",
-            out.to_str().expect("p"),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
+    let mut child = spawn_quiet(&[
+        "optimise",
+        "problems/leo_cubesat.json",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
     std::thread::sleep(std::time::Duration::from_millis(300));
     child.kill().expect("killed");
     let _ = child.wait();
@@ -134,38 +120,23 @@ fn a_killed_run_leaves_the_previous_results_intact() {
         std::fs::read(out.join("summary.json")).expect("summary"),
         before
     );
-    let stray: Vec<_> = std::fs::read_dir(&out)
-        .expect("dir")
-        .filter_map(Result::ok)
-        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
-        .collect();
-    assert!(stray.is_empty(), "{stray:?}");
+    assert_no_temp_files(&out);
 }
 
 #[test]
 fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("p");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args([
-            "pareto",
-            "problems/leo_cubesat.json",
-            "--sweep",
-            "launch.elevation_deg=70:88:30",
-            "--out",
-            out.to_str().expect("p"),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("starts");
+    let child = spawn_quiet(&[
+        "pareto",
+        "problems/leo_cubesat.json",
+        "--sweep",
+        "launch.elevation_deg=70:88:30",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
     std::thread::sleep(std::time::Duration::from_millis(1500));
-    assert!(Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .expect("kill")
-        .success());
-    let status = child.wait().expect("ends");
+    let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "{status:?}");
     let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");
     let rows = text.lines().count() - 1;

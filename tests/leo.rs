@@ -110,17 +110,14 @@ fn the_fitted_ss520_5_file_is_its_own_least_squares_optimum() {
     // Re-running the fit from the committed file stays where it is.
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("fit");
-    let o = ascent(&[
-        "optimise",
-        "problems/ss520_5.json",
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
+    ascent_expecting(
+        &[
+            "optimise",
+            "problems/ss520_5.json",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
     );
     let opt = read_json(&out.join("optimum.json"));
     assert!(

@@ -12,18 +12,14 @@ use serde_json::Value;
 fn the_aerobee_reconstruction_fits_the_elevation() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("fit");
-    let o = ascent(&[
-        "optimise",
-        "problems/aerobee150a.json",
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
+    ascent_expecting(
+        &[
+            "optimise",
+            "problems/aerobee150a.json",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
     );
     let opt = read_json(&out.join("optimum.json"));
     assert_eq!(opt["status"], "converged");
@@ -142,17 +138,14 @@ fn a_constrained_design_meets_its_constraint() {
     let file = dir.path().join("payload.json");
     std::fs::write(&file, serde_json::to_vec_pretty(&v).expect("json")).expect("write");
     let out = dir.path().join("out");
-    let o = ascent(&[
-        "optimise",
-        file.to_str().expect("p"),
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
+    ascent_expecting(
+        &[
+            "optimise",
+            file.to_str().expect("p"),
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
     );
     let opt = read_json(&out.join("optimum.json"));
     let c = &opt["constraints"][0];

@@ -101,20 +101,16 @@ fn simulate_draws_every_figure() {
 fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("p");
-    let o = ascent(&[
-        "pareto",
-        "problems/leo_cubesat.json",
-        "--sweep",
-        "launch.elevation_deg=72:82:4",
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
+    ascent_expecting(
+        &[
+            "pareto",
+            "problems/leo_cubesat.json",
+            "--sweep",
+            "launch.elevation_deg=72:82:4",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
     );
     let mut r = csv::Reader::from_path(out.join("pareto.csv")).expect("csv");
     let headers = r.headers().expect("header").clone();

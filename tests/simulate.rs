@@ -284,12 +284,7 @@ fn simulate_writes_summary_trajectory_and_events() {
     assert_eq!(events.lines().count(), 12);
     assert!(events.contains("booster_separation,2.5,"));
     // No temporary files left behind.
-    let leftovers: Vec<_> = std::fs::read_dir(&out)
-        .expect("dir")
-        .filter_map(Result::ok)
-        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
-        .collect();
-    assert!(leftovers.is_empty());
+    assert_no_temp_files(&out);
 }
 
 #[test]

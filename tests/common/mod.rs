@@ -16,3 +16,46 @@ pub fn ascent(args: &[&str]) -> Output {
 pub fn read_json(p: &Path) -> serde_json::Value {
     serde_json::from_slice(&std::fs::read(p).expect("file")).expect("json")
 }
+
+/// Run `ascent` and require exit code `code`, showing its output otherwise.
+pub fn ascent_expecting(args: &[&str], code: i32) -> Output {
+    let o = ascent(args);
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "ascent {args:?}\n{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// Start `ascent` in the background, its output discarded.
+pub fn spawn_quiet(args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .expect("starts")
+}
+
+/// Send SIGINT (Ctrl-C) to a child and wait for it; its exit status.
+pub fn interrupt(mut child: std::process::Child) -> std::process::ExitStatus {
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(sent.success());
+    child.wait().expect("ends")
+}
+
+/// Require that no temporary file is left in `dir`.
+pub fn assert_no_temp_files(dir: &Path) {
+    let stray: Vec<_> = std::fs::read_dir(dir)
+        .expect("dir")
+        .filter_map(Result::ok)
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(stray.is_empty(), "{stray:?}");
+}
