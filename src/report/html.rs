@@ -3,12 +3,7 @@
 
 use super::summary::Summary;
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+use super::escape;
 
 fn row(out: &mut String, key: &str, value: String) {
     out.push_str(&format!(

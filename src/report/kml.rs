@@ -6,11 +6,7 @@ use crate::dynamics::spherical;
 use crate::earth;
 use crate::flight::Flight;
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
+use super::escape;
 
 fn coordinate(radius_m: f64, latitude_rad: f64, longitude_deg: f64) -> String {
     let (lat, h) = earth::geocentric_to_geodetic(radius_m, latitude_rad);

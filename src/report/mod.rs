@@ -66,6 +66,14 @@ impl OutputSet {
     }
 }
 
+/// Text escaped for XML and HTML content and attribute values.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 /// JSON text with a final newline, pretty-printed (keys in the order of the structs: stable bytes).
 pub fn json_bytes<T: serde::Serialize>(value: &T) -> Result<Vec<u8>, serde_json::Error> {
     let mut v = serde_json::to_vec_pretty(value)?;
