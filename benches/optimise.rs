@@ -25,7 +25,8 @@ fn load(file: &str) -> (Value, OptimiseSpec) {
 
 fn gradient(c: &mut Criterion) {
     let (v, spec) = aerobee();
-    let design = DesignProblem::new(v, "aerobee", &spec).expect("design");
+    let design =
+        DesignProblem::new(v, ascent::problem::Source::named("aerobee"), &spec).expect("design");
     let scaling = Scaling::of(&design);
     let x = [81.0];
     let z = scaling.to_z(&x);
@@ -71,7 +72,9 @@ fn whole_run(c: &mut Criterion, file: &str, label: &str, samples: usize, seconds
     g.measurement_time(Duration::from_secs(seconds));
     g.bench_function(label, |b| {
         b.iter(|| {
-            let mut design = DesignProblem::new(v.clone(), file, &spec).expect("design");
+            let mut design =
+                DesignProblem::new(v.clone(), ascent::problem::Source::named(file), &spec)
+                    .expect("design");
             let out = pool.install(|| {
                 run::run(
                     &mut design,
@@ -116,16 +119,23 @@ fn pareto_sweep(c: &mut Criterion) {
     let mut g = c.benchmark_group("pareto");
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(100));
-    g.bench_function("leo_cubesat 30-point elevation sweep, 2 threads", |b| {
+    g.bench_function("leo_cubesat 16-point elevation sweep, 2 threads", |b| {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(2)
             .build()
             .expect("pool");
         b.iter(|| {
             pool.install(|| {
-                pareto::sweep(&v, "leo", &spec, &sweep, &|| {}, None)
-                    .expect("sweep")
-                    .len()
+                pareto::sweep(
+                    &v,
+                    &ascent::problem::Source::named("leo"),
+                    &spec,
+                    &sweep,
+                    &|| {},
+                    None,
+                )
+                .expect("sweep")
+                .len()
             })
         })
     });

@@ -1,9 +1,10 @@
 //! The command-line commands as library functions: `main.rs` parses arguments and calls these.
 
 use crate::atmosphere::{Atmosphere, AtmosphereKind, AtmosphereModel};
+use crate::flight::summary;
 use crate::flight::{self, FlyOptions};
-use crate::problem::{self, ProblemError};
-use crate::report::{self, summary, tables, OutputSet};
+use crate::problem::{self, ProblemError, Source};
+use crate::report::{self, tables, OutputSet};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -301,7 +302,8 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     use crate::optimise::{design::DesignProblem, run};
     let name = file.display().to_string();
     let overrides = parse_sets(&args.sets)?;
-    let (problem, value) = problem::load(file, &overrides)?;
+    let source = Source::file(file);
+    let (problem, value) = problem::load_from(&source, file, &overrides)?;
     let spec = optimise_spec(&name, &value)?;
     let pool = thread_pool(args.threads)?;
     let invalid = |issues| {
@@ -310,7 +312,7 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
             issues,
         })
     };
-    let design = DesignProblem::new(value.clone(), &name, &spec).map_err(invalid)?;
+    let design = DesignProblem::new(value.clone(), source.clone(), &spec).map_err(invalid)?;
     // Every quantity named must exist in a flight's summary (or the problem).
     let start = design.file_values();
     let (flight0, summary0, v0) = design
@@ -381,8 +383,21 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
         "  objective ({}) = {}",
         o.objective.kind, o.objective.value
     ));
-    for (p, v) in &o.design {
-        text.push(format!("  {p} = {v}"));
+    for b in &o.bounds {
+        text.push(format!(
+            "  {} = {}{}",
+            b.path,
+            b.value,
+            match b.active {
+                Some(side) => format!(
+                    "  ON ITS {} BOUND ({} to {})",
+                    side.to_uppercase(),
+                    b.lower,
+                    b.upper
+                ),
+                None => String::new(),
+            }
+        ));
     }
     for c in &o.constraints {
         text.push(format!(
@@ -408,7 +423,8 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
 
 /// `ascent gallery`: regenerate the committed outputs of the canonical runs in `results/`:
 /// the Aerobee reconstruction, the leo_cubesat optimum and its Pareto sweep of payload against
-/// launch elevation, the SS-520-5 flight and the reference orbit.
+/// launch elevation, the SS-520-5 flight, the SS-520-4 and two-stage SS-520 checks and the
+/// reference orbit.
 pub fn gallery() -> Result<(String, i32), CommandError> {
     let mut lines = Vec::new();
     let mut code = 0;
@@ -424,7 +440,7 @@ pub fn gallery() -> Result<(String, i32), CommandError> {
     )?;
     lines.push(text);
     code = code.max(c);
-    for name in ["ss520_5", "orbit_leo"] {
+    for name in ["ss520_5", "ss520_4", "ss520_sounding", "orbit_leo"] {
         let file = PathBuf::from(format!("problems/{name}.json"));
         let (text, ok) = simulate(&file, None, &[])?;
         lines.push(text);
@@ -454,7 +470,8 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     use crate::pareto::{self, SweepSpec};
     let name = file.display().to_string();
     let overrides = parse_sets(&args.sets)?;
-    let (_, value) = problem::load(file, &overrides)?;
+    let source = Source::file(file);
+    let (_, value) = problem::load_from(&source, file, &overrides)?;
     let spec = optimise_spec(&name, &value)?;
     let sweep = match (&args.sweep, value.get("pareto")) {
         (Some(s), _) => SweepSpec::parse(s).map_err(CommandError::Input)?,
@@ -481,9 +498,13 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     for v in [sweep.from, sweep.to] {
         let mut at = value.clone();
         let _ = problem::paths::set_number(&mut at, &sweep.path, v);
-        problem::from_value(&at, &name)?;
+        let typed = source.problem(&at)?;
+        if let Some(issue) = problem::variation::check(&typed, &sweep.path, "pareto.path") {
+            return Err(invalid(vec![issue]));
+        }
     }
-    crate::optimise::design::DesignProblem::new(value.clone(), &name, &spec).map_err(invalid)?;
+    crate::optimise::design::DesignProblem::new(value.clone(), source.clone(), &spec)
+        .map_err(invalid)?;
     let pool = thread_pool(args.threads)?;
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(sweep.count as u64),
@@ -495,7 +516,7 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
         .install(|| {
             pareto::sweep(
                 &value,
-                &name,
+                &source,
                 &spec,
                 &sweep,
                 &|| bar.inc(1),

@@ -11,10 +11,11 @@
 use crate::optimise::design::DesignProblem;
 use crate::optimise::run::{self, Optimum};
 use crate::optimise::spec::{MethodChoice, OptimiseSpec};
-use crate::problem::{paths, Issue};
+use crate::problem::{paths, Issue, Source};
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 /// The sweep, from `--sweep PATH=FROM:TO:COUNT` or the problem's `pareto` section.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -134,7 +135,7 @@ impl Point {
 
 fn optimise_point(
     base: &Value,
-    name: &str,
+    source: &Arc<Source>,
     spec: &OptimiseSpec,
     warm: Option<&[f64]>,
     sweep: &SweepSpec,
@@ -156,7 +157,7 @@ fn optimise_point(
                 var.initial = Some(xi.clamp(var.lower, var.upper));
             }
         }
-        let mut design = DesignProblem::new(v.clone(), name, &s)?;
+        let mut design = DesignProblem::new(v.clone(), source.clone(), &s)?;
         Ok(run::run(&mut design, &s, method, s.seed, s.max_evaluations, stop).optimum)
     };
     let mut optimum = match warm {
@@ -183,7 +184,7 @@ fn optimise_point(
 
 fn chain(
     base: &Value,
-    name: &str,
+    source: &Arc<Source>,
     spec: &OptimiseSpec,
     sweep: &SweepSpec,
     values: &[f64],
@@ -203,7 +204,7 @@ fn chain(
         });
         out.push(optimise_point(
             base,
-            name,
+            source,
             spec,
             warm.as_deref(),
             sweep,
@@ -220,7 +221,7 @@ fn chain(
 /// done so far are returned; an interrupted point has status `interrupted`).
 pub fn sweep(
     base: &Value,
-    name: &str,
+    source: &Arc<Source>,
     spec: &OptimiseSpec,
     sweep: &SweepSpec,
     tick: &(dyn Fn() + Sync),
@@ -240,8 +241,8 @@ pub fn sweep(
     let (first, second) = values.split_at(mid);
     let reversed: Vec<f64> = second.iter().rev().copied().collect();
     let (a, b) = rayon::join(
-        || chain(base, name, &spec, sweep, first, tick, stop),
-        || chain(base, name, &spec, sweep, &reversed, tick, stop),
+        || chain(base, source, &spec, sweep, first, tick, stop),
+        || chain(base, source, &spec, sweep, &reversed, tick, stop),
     );
     let mut points = a?;
     points.extend(b?.into_iter().rev());

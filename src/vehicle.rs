@@ -3,11 +3,37 @@
 
 use crate::aero::CdTable;
 use crate::earth::STANDARD_GRAVITY_M_S2;
-use crate::problem::{self, Rating, ThrustMode, Trigger};
-use crate::propulsion::{Engine, ThrustCurve, SEA_LEVEL_PRESSURE_PA};
+use crate::problem::{self, AttitudeFrame, Rating, ThrustMode, Trigger};
+use crate::propulsion::{table_to_vacuum, Engine, ThrustCurve, SEA_LEVEL_PRESSURE_PA};
+
+/// How a held inertial attitude is taken, radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Attitude {
+    /// Pitch and heading in the local (geocentric) horizon at the capture.
+    Local {
+        /// Pitch above the horizontal, rad.
+        pitch_rad: f64,
+        /// Heading from north, rad.
+        heading_rad: f64,
+    },
+    /// Elevation and azimuth in the launch point's geodetic horizon at lift-off.
+    Launch {
+        /// Elevation above the geodetic horizontal, rad.
+        pitch_rad: f64,
+        /// Azimuth from geodetic north, rad.
+        heading_rad: f64,
+    },
+    /// Angles from the air-relative velocity at the capture (as [`Pointing::Relative`]).
+    Velocity {
+        /// Toward the up side of the vertical plane, rad.
+        epsilon_rad: f64,
+        /// Toward the right of the velocity, rad.
+        mu_rad: f64,
+    },
+}
 
 /// Thrust pointing of a stage, radians.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Pointing {
     /// Along the velocity relative to the air (zero angle of attack).
     Velocity,
@@ -26,14 +52,60 @@ pub enum Pointing {
         /// mu, toward the right of the velocity, rad.
         mu_rad: f64,
     },
-    /// Pitch and heading of the local horizon when the stage becomes the lowest, then held in
-    /// inertial space.
+    /// An attitude held in inertial space, taken as `attitude` says at `capture` (or when the
+    /// stage becomes the lowest); until then the stack's axis is kept.
     Inertial {
-        /// Pitch above the horizontal at the start, rad.
-        pitch_rad: f64,
-        /// Heading from north at the start, rad.
-        heading_rad: f64,
+        /// How the attitude is taken.
+        attitude: Attitude,
+        /// When (`None`: when the stage becomes the lowest).
+        capture: Option<Trigger>,
     },
+    /// The body axis of the stack at separation, held in inertial space.
+    Inherit,
+}
+
+impl Pointing {
+    /// Does this pointing hold an axis in inertial space?
+    pub fn holds_axis(&self) -> bool {
+        matches!(self, Pointing::Inertial { .. } | Pointing::Inherit)
+    }
+}
+
+/// The drag configuration of the lowest stage (or the payload): Cd tables and their area.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Aero {
+    /// Table while thrusting (index into [`Vehicle::cd_tables`]; `None`: no drag).
+    pub cd_power_on: Option<usize>,
+    /// Table while coasting.
+    pub cd_power_off: Option<usize>,
+    /// Reference area of the tables, m^2.
+    pub area_m2: f64,
+}
+
+/// A change of the drag configuration at a jettison: what is given replaces the current value.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AeroChange {
+    /// New table while thrusting.
+    pub cd_power_on: Option<usize>,
+    /// New table while coasting.
+    pub cd_power_off: Option<usize>,
+    /// New reference area, m^2.
+    pub area_m2: Option<f64>,
+}
+
+impl AeroChange {
+    /// `current` with this change applied (a new power-on table alone sets both).
+    pub fn apply(&self, current: Aero) -> Aero {
+        let on = self.cd_power_on.or(current.cd_power_on);
+        Aero {
+            cd_power_on: on,
+            cd_power_off: self
+                .cd_power_off
+                .or(self.cd_power_on)
+                .or(current.cd_power_off),
+            area_m2: self.area_m2.unwrap_or(current.area_m2),
+        }
+    }
 }
 
 /// One stage.
@@ -47,10 +119,8 @@ pub struct Stage {
     pub engines: Vec<usize>,
     /// When it separates.
     pub separation: Trigger,
-    /// Index into [`Vehicle::cd_tables`] while thrusting.
-    pub cd_power_on: usize,
-    /// Index into [`Vehicle::cd_tables`] while coasting.
-    pub cd_power_off: usize,
+    /// Drag while it is the lowest stage.
+    pub aero: Aero,
     /// Thrust pointing while it is the lowest stage.
     pub pointing: Pointing,
 }
@@ -66,6 +136,19 @@ pub struct MountedEngine {
     pub ignition: Trigger,
 }
 
+/// A mass dropped at an event without staging.
+#[derive(Debug, Clone)]
+pub struct Jettison {
+    /// Name (event `<name>_jettison`).
+    pub name: String,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// When.
+    pub at: Trigger,
+    /// The drag configuration after it.
+    pub aero: AeroChange,
+}
+
 /// The whole vehicle.
 #[derive(Debug, Clone)]
 pub struct Vehicle {
@@ -75,24 +158,24 @@ pub struct Vehicle {
     pub engines: Vec<MountedEngine>,
     /// Cd tables by index.
     pub cd_tables: Vec<CdTable>,
-    /// Table for the payload alone.
-    pub payload_cd: Option<usize>,
-    /// Reference area, m^2.
-    pub reference_area_m2: f64,
+    /// Drag of the payload alone.
+    pub payload_aero: Aero,
     /// Factor on Cd.
     pub cd_scale: f64,
     /// Payload mass, kg.
     pub payload_mass_kg: f64,
-    /// Masses dropped at events: (name, mass kg, trigger).
-    pub jettisons: Vec<(String, f64, Trigger)>,
+    /// Masses dropped at events.
+    pub jettisons: Vec<Jettison>,
 }
+
+type Built<T> = Result<T, (String, String)>;
 
 impl Vehicle {
     /// Build from a validated problem's vehicle. Returns the dotted path and reason of anything that
     /// validation should have caught (it is checked again here, so this never panics).
-    pub fn new(spec: &problem::Vehicle) -> Result<Self, (String, String)> {
+    pub fn new(spec: &problem::Vehicle) -> Built<Self> {
         let names: Vec<&String> = spec.cd_tables.keys().collect();
-        let table = |path: String, name: &str| -> Result<usize, (String, String)> {
+        let table = |path: String, name: &str| -> Built<usize> {
             names
                 .iter()
                 .position(|n| n.as_str() == name)
@@ -116,52 +199,59 @@ impl Vehicle {
                     ignition: e.ignition.clone(),
                 });
             }
-            let td = &s.thrust_direction;
-            let (pitch_rad, heading_rad) = (td.pitch_deg.to_radians(), td.heading_deg.to_radians());
             stages.push(Stage {
                 name: s.name.clone(),
                 dry_mass_kg: s.dry_mass_kg,
                 engines: ids,
                 separation: s.separation.clone().unwrap_or(Trigger {
                     after: format!("{}_burnout", s.name),
-                    delay_s: 0.0,
+                    ..Default::default()
                 }),
-                cd_power_on: on,
-                cd_power_off: off,
-                pointing: match td.mode {
-                    ThrustMode::Velocity => Pointing::Velocity,
-                    ThrustMode::Local => Pointing::Local {
-                        pitch_rad,
-                        heading_rad,
-                    },
-                    ThrustMode::Inertial => Pointing::Inertial {
-                        pitch_rad,
-                        heading_rad,
-                    },
-                    ThrustMode::Relative => Pointing::Relative {
-                        epsilon_rad: td.epsilon_deg.to_radians(),
-                        mu_rad: td.mu_deg.to_radians(),
-                    },
+                aero: Aero {
+                    cd_power_on: Some(on),
+                    cd_power_off: Some(off),
+                    area_m2: s.reference_area_m2.unwrap_or(spec.reference_area_m2),
+                },
+                pointing: pointing(&s.thrust_direction),
+            });
+        }
+        let payload_table = match &spec.payload_cd_table {
+            Some(n) => Some(table("vehicle.payload_cd_table".into(), n)?),
+            None => stages.last().and_then(|s| s.aero.cd_power_off),
+        };
+        let mut jettisons = Vec::new();
+        for (ji, j) in spec.jettisons.iter().enumerate() {
+            let jp = format!("vehicle.jettisons.{ji}");
+            let opt = |field: &str, name: &Option<String>| -> Built<Option<usize>> {
+                name.as_ref()
+                    .map(|n| table(format!("{jp}.{field}"), n))
+                    .transpose()
+            };
+            jettisons.push(Jettison {
+                name: j.name.clone(),
+                mass_kg: j.mass_kg,
+                at: j.at.clone(),
+                aero: AeroChange {
+                    cd_power_on: opt("cd_power_on", &j.cd_power_on)?,
+                    cd_power_off: opt("cd_power_off", &j.cd_power_off)?,
+                    area_m2: j.reference_area_m2,
                 },
             });
         }
-        let payload_cd = match &spec.payload_cd_table {
-            Some(n) => Some(table("vehicle.payload_cd_table".into(), n)?),
-            None => None,
-        };
         Ok(Vehicle {
             stages,
             engines,
             cd_tables: spec.cd_tables.values().cloned().collect(),
-            payload_cd,
-            reference_area_m2: spec.reference_area_m2,
+            payload_aero: Aero {
+                cd_power_on: payload_table,
+                cd_power_off: payload_table,
+                area_m2: spec
+                    .payload_reference_area_m2
+                    .unwrap_or(spec.reference_area_m2),
+            },
             cd_scale: spec.cd_scale,
             payload_mass_kg: spec.payload_mass_kg,
-            jettisons: spec
-                .jettisons
-                .iter()
-                .map(|j| (j.name.clone(), j.mass_kg, j.at.clone()))
-                .collect(),
+            jettisons,
         })
     }
 
@@ -169,7 +259,7 @@ impl Vehicle {
     /// propellant, kg.
     pub fn initial_mass_kg(&self) -> f64 {
         self.payload_mass_kg
-            + self.jettisons.iter().map(|j| j.1).sum::<f64>()
+            + self.jettisons.iter().map(|j| j.mass_kg).sum::<f64>()
             + self.stages.iter().map(|s| s.dry_mass_kg).sum::<f64>()
             + self
                 .engines
@@ -177,46 +267,123 @@ impl Vehicle {
                 .map(|e| e.engine.propellant_kg)
                 .sum::<f64>()
     }
+
+    /// The drag configuration when stage `lowest` is the lowest attached (the payload past the
+    /// last stage).
+    pub fn aero_of(&self, lowest: usize) -> Aero {
+        self.stages
+            .get(lowest)
+            .map_or(self.payload_aero, |s| s.aero)
+    }
 }
 
-/// An engine from its file form: constant thrust from `thrust_n` or from m_p g0 Isp / t_b; a table
-/// optionally stretched to `burn_time_s` at the same impulse.
-fn build_engine(e: &problem::Engine) -> Result<Engine, String> {
-    let curve = match (&e.thrust_table, e.burn_time_s) {
-        (Some(t), burn) => {
-            let natural = t.time_s.last().copied().unwrap_or(0.0);
-            let k = match burn {
-                Some(b) if natural > 0.0 => b / natural,
-                _ => 1.0,
-            };
-            ThrustCurve::Table {
-                time_s: t.time_s.iter().map(|x| x * k).collect(),
-                thrust_n: t.thrust_n.iter().map(|f| f / k).collect(),
-            }
+fn pointing(td: &problem::ThrustDirection) -> Pointing {
+    let (pitch_rad, heading_rad) = (td.pitch_deg.to_radians(), td.heading_deg.to_radians());
+    let (epsilon_rad, mu_rad) = (td.epsilon_deg.to_radians(), td.mu_deg.to_radians());
+    match td.mode {
+        ThrustMode::Velocity => Pointing::Velocity,
+        ThrustMode::Local => Pointing::Local {
+            pitch_rad,
+            heading_rad,
+        },
+        ThrustMode::Relative => Pointing::Relative {
+            epsilon_rad,
+            mu_rad,
+        },
+        ThrustMode::Inherit => Pointing::Inherit,
+        ThrustMode::Inertial => Pointing::Inertial {
+            attitude: match td.frame {
+                AttitudeFrame::Local => Attitude::Local {
+                    pitch_rad,
+                    heading_rad,
+                },
+                AttitudeFrame::Launch => Attitude::Launch {
+                    pitch_rad,
+                    heading_rad,
+                },
+                AttitudeFrame::Velocity => Attitude::Velocity {
+                    epsilon_rad,
+                    mu_rad,
+                },
+            },
+            capture: td.capture.clone(),
+        },
+    }
+}
+
+/// The engine's thrust curve at its rating, before conversion to vacuum.
+fn rated_curve(e: &problem::Engine, propellant_kg: f64) -> Result<ThrustCurve, String> {
+    if let Some(t) = &e.thrust_table {
+        // A table that starts after ignition starts from zero thrust at 0 (RASP's implied point).
+        let (mut time_s, mut thrust_n) = (t.time_s.clone(), t.thrust_n.clone());
+        if time_s.first().is_some_and(|&t0| t0 > 0.0) {
+            time_s.insert(0, 0.0);
+            thrust_n.insert(0, 0.0);
         }
-        (None, Some(burn)) => {
-            let thrust_n = match (e.thrust_n, e.isp_s) {
-                (Some(f), _) => f,
-                (None, Some(isp)) => e.propellant_mass_kg * STANDARD_GRAVITY_M_S2 * isp / burn,
-                (None, None) => return Err("needs thrust_n or isp_s".into()),
-            };
-            ThrustCurve::Constant {
-                thrust_n,
-                burn_time_s: burn,
-            }
-        }
-        (None, None) => return Err("needs burn_time_s or a thrust_table".into()),
+        return Ok(ThrustCurve::Table { time_s, thrust_n });
+    }
+    if e.thrust_file.is_some() {
+        let m = e
+            .loaded_curve
+            .as_ref()
+            .ok_or("its thrust_file was not read")?;
+        return Ok(ThrustCurve::Table {
+            time_s: m.time_s.clone(),
+            thrust_n: m.thrust_n.clone(),
+        });
+    }
+    let g0 = STANDARD_GRAVITY_M_S2;
+    let (thrust_n, burn_time_s) = match (e.thrust_n, e.isp_s, e.burn_time_s) {
+        (Some(f), None, Some(b)) => (f, b),
+        (None, Some(isp), Some(b)) => (propellant_kg * g0 * isp / b, b),
+        (Some(f), Some(isp), None) => (f, propellant_kg * g0 * isp / f),
+        _ => return Err("needs exactly two of thrust_n, isp_s and burn_time_s".into()),
     };
+    Ok(ThrustCurve::Constant {
+        thrust_n,
+        burn_time_s,
+    })
+}
+
+/// An engine from its file form (the law is in [`crate::propulsion`]): the curve at its rating,
+/// scaled to a stated total impulse, converted to vacuum thrust, then stretched to the burn time.
+fn build_engine(e: &problem::Engine) -> Result<Engine, String> {
+    let propellant_kg = e
+        .propellant_mass_kg
+        .or_else(|| e.loaded_curve.as_ref().and_then(|m| m.propellant_mass_kg))
+        .ok_or("needs propellant_mass_kg")?;
     let p_ref = match e.rating {
         Rating::SeaLevel => SEA_LEVEL_PRESSURE_PA,
         Rating::Vacuum => 0.0,
     };
-    Engine::new(
-        e.name.clone(),
-        curve,
-        p_ref,
-        e.nozzle_exit_area_m2,
-        e.propellant_mass_kg,
-    )
-    .ok_or_else(|| "has no impulse".to_string())
+    let a_e = e.nozzle_exit_area_m2;
+    let mut curve = rated_curve(e, propellant_kg)?;
+    if let (Some(target), ThrustCurve::Table { time_s, thrust_n }) = (e.total_impulse_ns, &curve) {
+        let impulse = curve.impulse_ns(f64::INFINITY);
+        if impulse.is_nan() || impulse <= 0.0 {
+            return Err("its thrust curve has no impulse".into());
+        }
+        let k = target / impulse;
+        curve = ThrustCurve::Table {
+            time_s: time_s.clone(),
+            thrust_n: thrust_n.iter().map(|f| f * k).collect(),
+        };
+    }
+    let vacuum = match &curve {
+        ThrustCurve::Constant {
+            thrust_n,
+            burn_time_s,
+        } => ThrustCurve::Constant {
+            thrust_n: thrust_n + p_ref * a_e,
+            burn_time_s: *burn_time_s,
+        },
+        ThrustCurve::Table { time_s, thrust_n } => {
+            let v = table_to_vacuum(time_s, thrust_n, p_ref, a_e);
+            match e.burn_time_s {
+                Some(b) => v.stretched(b),
+                None => v,
+            }
+        }
+    };
+    Engine::new(e.name.clone(), vacuum, a_e, propellant_kg).ok_or_else(|| "has no impulse".into())
 }

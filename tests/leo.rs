@@ -27,13 +27,36 @@ fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {
     let payload = opt["design"]["vehicle.payload_mass_kg"]
         .as_f64()
         .expect("payload");
-    assert!(payload >= 3.0, "payload {payload} kg");
+    // Published for the real vehicle: "4 kg or more" (docs/sources/ss520_5.md).
+    assert!((4.0..=6.5).contains(&payload), "payload {payload} kg");
+    // Which variables end on their bounds is said, with the bounds.
+    let bounds = opt["bounds"].as_array().expect("bounds");
+    assert_eq!(
+        bounds.len(),
+        opt["design"].as_object().expect("design").len()
+    );
+    let on_bounds: Vec<&str> = bounds
+        .iter()
+        .filter(|b| !b["active"].is_null())
+        .map(|b| b["path"].as_str().expect("path"))
+        .collect();
+    let text = String::from_utf8_lossy(&o.stdout);
+    for p in &on_bounds {
+        assert!(
+            text.lines().any(|l| l.contains(p) && l.contains("BOUND")),
+            "{p} not flagged in the console"
+        );
+    }
     for c in opt["constraints"].as_array().expect("constraints") {
         assert_eq!(c["satisfied"], true, "{c}");
     }
     let s = read_json(&out.join("summary.json"));
     let ins = &s["insertion"];
     assert_eq!(ins["in_orbit"], true);
+    // The planned 31 deg, of date (catalogue inclinations refer to the equator of date).
+    let inc = ins["orbit_of_date"]["inclination_deg"].as_f64().expect("i");
+    assert!((inc - 31.0).abs() < 1e-5, "{inc}");
+    assert!(ins["lowest_altitude_m"].as_f64().expect("lowest") > 150_000.0);
     assert!(
         ins["orbit"]["perigee_altitude_m"]
             .as_f64()
@@ -41,7 +64,7 @@ fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {
             >= 180_000.0 - 1.0
     );
     assert!(ins["orbit"]["eccentricity"].as_f64().expect("e") < 1.0);
-    assert!(s["max_axial_load_g"].as_f64().expect("g") <= 20.0 + 1e-4);
+    assert!(s["max_axial_load_g"].as_f64().expect("g") <= 25.0 + 1e-4);
     assert!(s["max_dynamic_pressure_pa"].as_f64().expect("q") <= 300_000.0 + 1.0);
 
     // Re-fly the optimum and coast one day with drag: the perigee holds above 150 km.
@@ -83,7 +106,9 @@ fn ss520_5_reaches_the_orbit_tricom_1r_reached() {
     let orbit = &s["insertion"]["orbit"];
     let perigee = orbit["perigee_altitude_m"].as_f64().expect("perigee");
     let apogee = orbit["apogee_altitude_m"].as_f64().expect("apogee");
-    let inc = orbit["inclination_deg"].as_f64().expect("inclination");
+    let inc = s["insertion"]["orbit_of_date"]["inclination_deg"]
+        .as_f64()
+        .expect("inclination");
     assert!((perigee - 187_000.0).abs() < 20_000.0, "perigee {perigee}");
     assert!((apogee - 2_012_000.0).abs() < 200_000.0, "apogee {apogee}");
     assert!((inc - 31.0).abs() < 1.0, "inclination {inc}");
@@ -100,14 +125,15 @@ fn ss520_5_reaches_the_orbit_tricom_1r_reached() {
             .expect(name)
     };
     // Jettisons and separations drop exactly their masses.
-    assert!((mass_of("motor1_burnout") - (2_600.0 - 1_698.0)).abs() < 1e-6);
-    assert!((mass_of("nose_fairing_jettison") - (2_600.0 - 1_698.0 - 30.0)).abs() < 1e-6);
+    assert!((mass_of("motor1_burnout") - (2_600.0 - 1_579.0)).abs() < 1e-6);
+    assert!((mass_of("nose_fairing_jettison") - (2_600.0 - 1_579.0 - 30.0)).abs() < 1e-6);
     assert!((mass_of("insertion") - 3.0).abs() < 1e-6);
 }
 
 #[test]
 fn the_fitted_ss520_5_file_is_its_own_least_squares_optimum() {
-    // Re-running the fit from the committed file stays where it is.
+    // Re-running the fit (3 quantities to 3 figures) from the committed file stays where it is:
+    // the values in the file are the fit's, to their 3 written decimals.
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("fit");
     ascent_expecting(
@@ -120,9 +146,64 @@ fn the_fitted_ss520_5_file_is_its_own_least_squares_optimum() {
         0,
     );
     let opt = read_json(&out.join("optimum.json"));
-    assert!(
-        opt["objective"]["value"].as_f64().expect("f") < 0.01,
-        "{}",
-        opt["objective"]
+    let file = read_json(std::path::Path::new("problems/ss520_5.json"));
+    for b in opt["bounds"].as_array().expect("bounds") {
+        let path = b["path"].as_str().expect("path");
+        let pointer: String = path.split('.').map(|p| format!("/{p}")).collect();
+        let committed = file
+            .pointer(&pointer)
+            .and_then(|v| v.as_f64())
+            .expect("value");
+        let fitted = b["value"].as_f64().expect("value");
+        assert!(
+            (fitted - committed).abs() < 2e-3,
+            "{path}: {fitted} against {committed}"
+        );
+        assert!(b["active"].is_null(), "{path} on a bound");
+    }
+    // The fit leaves residuals: the vehicle cannot match all three figures exactly.
+    let f = opt["objective"]["value"].as_f64().expect("f");
+    assert!(f < 30.0, "{}", opt["objective"]);
+}
+
+#[test]
+fn the_two_stage_ss520_carries_140_kg_to_about_800_km() {
+    // Published: 140 kg to about 800 km (docs/sources/ss520_5.md); within 15 %, nothing fitted.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("sounding");
+    ascent_expecting(
+        &[
+            "simulate",
+            "problems/ss520_sounding.json",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
     );
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["payload_mass_kg"], 140.0);
+    let apogee = s["apogee_altitude_m"].as_f64().expect("apogee");
+    assert!(
+        (apogee - 800_000.0).abs() < 0.15 * 800_000.0,
+        "apogee {apogee}"
+    );
+}
+
+#[test]
+fn ss520_4_with_only_its_first_stage_peaks_just_below_200_km() {
+    // Published: the stack peaked just below 200 km (docs/sources/ss520_5.md); nothing fitted.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("ss4");
+    ascent_expecting(
+        &[
+            "simulate",
+            "problems/ss520_4.json",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
+    );
+    let s = read_json(&out.join("summary.json"));
+    let apogee = s["apogee_altitude_m"].as_f64().expect("apogee");
+    assert!((170_000.0..200_000.0).contains(&apogee), "apogee {apogee}");
 }

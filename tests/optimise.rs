@@ -97,7 +97,8 @@ fn finite_differences_of_the_apogee_are_smooth() {
     let (mut v, mut spec) = spec_of("problems/aerobee150a.json");
     spec.objective = serde_json::from_value(serde_json::json!({"maximise": "apogee_altitude_m"}))
         .expect("objective");
-    let d = DesignProblem::new(v.clone(), "aerobee", &spec).expect("design");
+    let d = DesignProblem::new(v.clone(), ascent::problem::Source::named("aerobee"), &spec)
+        .expect("design");
     let scaling = Scaling::of(&d);
     let z = scaling.to_z(&[81.0]);
     let at = d.evaluate(&[81.0]).expect("flies");
@@ -107,7 +108,8 @@ fn finite_differences_of_the_apogee_are_smooth() {
         .g[0];
     // Reference: rtol 100 times tighter, Richardson on steps 4h and 2h.
     v["integrator"]["rtol"] = (1e-13).into();
-    let fine = DesignProblem::new(v, "aerobee", &spec).expect("design");
+    let fine =
+        DesignProblem::new(v, ascent::problem::Source::named("aerobee"), &spec).expect("design");
     let f = |zz: f64| fine.evaluate(&scaling.to_x(&[zz])).expect("flies").f;
     let c = |hh: f64| (f(z[0] + hh) - f(z[0] - hh)) / (2.0 * hh);
     let reference = (4.0 * c(2.0 * h) - c(4.0 * h)) / 3.0;
@@ -201,6 +203,11 @@ fn bad_optimise_sections_exit_2() {
         (
             serde_json::json!({"path": "launch.elevation_deg", "lower": 75.0, "upper": 89.0, "initial": 95.0}),
             "optimise.variables.0.initial",
+        ),
+        (
+            // The booster is given by thrust and burn time: its burn time fixes its Isp.
+            serde_json::json!({"path": "vehicle.stages.0.engines.0.burn_time_s", "lower": 2.0, "upper": 3.0}),
+            "would change its Isp",
         ),
     ];
     let dir = tempfile::tempdir().expect("tmp");

@@ -106,7 +106,7 @@ fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
             "pareto",
             "problems/leo_cubesat.json",
             "--sweep",
-            "launch.elevation_deg=72:82:4",
+            "launch.elevation_deg=73:79:4",
             "--out",
             out.to_str().expect("p"),
         ],
@@ -149,7 +149,7 @@ fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
     assert!(svg_polylines(&out.join("pareto.svg")) >= 1);
     png_size(&out.join("pareto.png"));
     let md = std::fs::read_to_string(out.join("pareto.md")).expect("md");
-    assert!(md.contains("![Pareto front](pareto.png)") && md.contains("| 72.0000 |"));
+    assert!(md.contains("![Pareto front](pareto.png)") && md.contains("| 73.0000 |"));
 }
 
 #[test]

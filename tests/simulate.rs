@@ -168,10 +168,8 @@ fn stage_masses_follow_the_sequence() {
 
 #[test]
 fn a_vehicle_that_cannot_lift_off_says_so() {
-    let p = aerobee(&[
-        ("vehicle.stages.0.engines.0.thrust_n", 1000.0),
-        ("vehicle.stages.1.engines.0.thrust_n", 1000.0),
-    ]);
+    // A payload far heavier than the thrust can lift.
+    let p = aerobee(&[("vehicle.payload_mass_kg", 100_000.0)]);
     let f = flight::fly(&p).expect("flies");
     assert_eq!(f.status, FlightStatus::NoLiftoff);
     assert!(f.event("rail_exit").is_none());
@@ -384,9 +382,7 @@ fn a_failed_flight_still_writes_its_results_and_exits_1() {
         "--out",
         out.to_str().expect("p"),
         "--set",
-        "vehicle.stages.0.engines.0.thrust_n=1000",
-        "--set",
-        "vehicle.stages.1.engines.0.thrust_n=1000",
+        "vehicle.payload_mass_kg=100000",
     ]);
     assert_eq!(o.status.code(), Some(1));
     let s: serde_json::Value =

@@ -10,7 +10,7 @@ use crate::earth::{self, EarthShape, ROTATION_RATE_RAD_S, STANDARD_GRAVITY_M_S2}
 use crate::gravity::{Gravity, MU_EARTH_M3_S2};
 use crate::orbit;
 use crate::problem::{self, Problem};
-use crate::vehicle::{Pointing, Vehicle};
+use crate::vehicle::{Aero, Attitude, Pointing, Vehicle};
 use nalgebra::{Matrix3, Vector3};
 
 /// The environment of a flight.
@@ -43,6 +43,8 @@ pub struct Frames {
     pub theta0_rad: f64,
     /// J2000 to mean-of-date precession matrix.
     pub precession: Matrix3<f64>,
+    /// Mean-of-date to TEME (true equator, mean equinox of date) at the epoch.
+    pub teme: Matrix3<f64>,
 }
 
 /// Everything fixed over a flight.
@@ -58,6 +60,9 @@ pub struct Model {
     pub rail_length_m: f64,
     /// Reference point for downrange: (geocentric latitude, longitude, surface radius).
     pub origin: (f64, f64, f64),
+    /// The launch point's geodetic horizon at lift-off, its axes in the inertial frame (attitudes
+    /// given in the launch frame); `None` for a flight from a given state.
+    pub launch_horizon: Option<LocalHorizon>,
 }
 
 /// The discrete state of a flight phase: what is attached, what burns, what holds the direction.
@@ -69,8 +74,11 @@ pub struct Config {
     pub ignited_at: Vec<Option<f64>>,
     /// On the launch rail: direction held.
     pub on_rail: bool,
-    /// The inertial thrust direction of an `inertial`-pointing lowest stage.
-    pub inertial_direction: Option<Vector3<f64>>,
+    /// The body axis held in inertial space by an `inertial` or `inherit` lowest stage (unit
+    /// vector, inertial axes).
+    pub axis: Option<Vector3<f64>>,
+    /// The drag configuration.
+    pub aero: Aero,
 }
 
 /// What the forces are at one instant (for outputs and constraints).
@@ -120,6 +128,7 @@ impl Frames {
             epoch_jd,
             theta0_rad: frames::gmst_rad(epoch_jd),
             precession: frames::precession_j2000_to_mod(epoch_jd),
+            teme: frames::mod_to_teme(epoch_jd),
         }
     }
 }
@@ -142,10 +151,18 @@ impl Model {
             Vehicle::new(&p.vehicle).map_err(|(path, message)| ModelError { path, message })?;
         let mass = vehicle.initial_mass_kg();
         let n_engines = vehicle.engines.len();
+        let mut launch_horizon = None;
         let (epoch_jd, state, on_rail, rail) = match (&p.launch, &p.initial_state) {
             (Some(l), _) => {
                 let jd = parse_epoch("launch.epoch_utc", &l.epoch_utc)?;
-                let (pf, rail) = launch_state(l);
+                let (pf, rail, horizon) = launch_state(l);
+                let theta0 = Frames::at(jd).theta0_rad;
+                let geocentric = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad + theta0);
+                launch_horizon = Some(LocalHorizon {
+                    east: geocentric.from_local(&horizon.east),
+                    north: geocentric.from_local(&horizon.north),
+                    up: geocentric.from_local(&horizon.up),
+                });
                 (jd, pf, true, rail)
             }
             (None, Some(s)) => {
@@ -187,14 +204,15 @@ impl Model {
             frames: Frames::at(epoch_jd),
             rail_length_m: rail,
             origin,
+            launch_horizon,
         };
-        let mut config = Config {
+        let config = Config {
             lowest: 0,
             ignited_at: vec![None; n_engines],
             on_rail,
-            inertial_direction: None,
+            axis: None,
+            aero: model.vehicle.aero_of(0),
         };
-        config.inertial_direction = model.inertial_direction_for(&config, 0.0, &y0);
         Ok((model, config, y0))
     }
 
@@ -221,28 +239,77 @@ impl Model {
         v * sp - self.env.shape.radius_slope_m_per_rad(y[spherical::LAT]) * delta_dot
     }
 
-    /// The inertial thrust direction to hold when the lowest stage points `inertial`.
-    pub fn inertial_direction_for(
+    /// The local horizon at (`delta`, `lon`) at `t`, its axes in the inertial frame.
+    #[inline]
+    pub fn horizon_inertial(&self, t: f64, delta: f64, lon: f64) -> LocalHorizon {
+        LocalHorizon::new(delta, lon + self.theta_rad(t))
+    }
+
+    /// The body (thrust) axis of configuration `cfg` in local (east, north, up) components, for a
+    /// vehicle whose direction of flight relative to the air is the unit vector `u_v`.
+    #[inline]
+    pub fn axis_enu(
         &self,
         cfg: &Config,
         t: f64,
-        y: &SphericalState,
-    ) -> Option<Vector3<f64>> {
-        match self.vehicle.stages.get(cfg.lowest)?.pointing {
-            Pointing::Inertial {
+        delta: f64,
+        lon: f64,
+        u_v: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        match self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing) {
+            Some(Pointing::Local {
                 pitch_rad,
                 heading_rad,
+            }) => frames::direction_enu(*pitch_rad, *heading_rad),
+            Some(Pointing::Relative {
+                epsilon_rad,
+                mu_rad,
+            }) => relative_direction(u_v, *epsilon_rad, *mu_rad),
+            Some(Pointing::Inertial { .. } | Pointing::Inherit) => match cfg.axis {
+                Some(d) => self.horizon_inertial(t, delta, lon).to_local(&d),
+                None => *u_v,
+            },
+            _ => *u_v,
+        }
+    }
+
+    /// The body axis of configuration `cfg` at state `y`, inertial axes.
+    pub fn axis_inertial(&self, cfg: &Config, t: f64, y: &SphericalState) -> Vector3<f64> {
+        let (delta, lon) = (y[spherical::LAT], y[spherical::LON]);
+        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+        let axis = self.axis_enu(cfg, t, delta, lon, &u_v);
+        self.horizon_inertial(t, delta, lon).from_local(&axis)
+    }
+
+    /// The inertial direction of a held attitude taken at state `y` and time `t`.
+    pub fn attitude_inertial(&self, a: &Attitude, t: f64, y: &SphericalState) -> Vector3<f64> {
+        let (delta, lon) = (y[spherical::LAT], y[spherical::LON]);
+        let horizon = self.horizon_inertial(t, delta, lon);
+        match *a {
+            Attitude::Local {
+                pitch_rad,
+                heading_rad,
+            } => horizon.from_local(&frames::direction_enu(pitch_rad, heading_rad)),
+            Attitude::Launch {
+                pitch_rad,
+                heading_rad,
+            } => self
+                .launch_horizon
+                .unwrap_or(horizon)
+                .from_local(&frames::direction_enu(pitch_rad, heading_rad)),
+            Attitude::Velocity {
+                epsilon_rad,
+                mu_rad,
             } => {
-                let basis =
-                    LocalHorizon::new(y[spherical::LAT], y[spherical::LON] + self.theta_rad(t));
-                Some(basis.from_local(&frames::direction_enu(pitch_rad, heading_rad)))
+                let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+                horizon.from_local(&relative_direction(&u_v, epsilon_rad, mu_rad))
             }
-            _ => None,
         }
     }
 
     /// Thrust, drag and mass flow at time `t` for a vehicle at geocentric (`r`, `delta`) and
-    /// longitude `lon` with relative velocity `v_rel_enu` and mass `m`.
+    /// longitude `lon`, moving relative to the air in the unit direction `u_v` (local east,
+    /// north, up) at `speed`, of mass `m`. At rest `u_v` is the launcher's direction.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn forces(
@@ -252,7 +319,8 @@ impl Model {
         r: f64,
         delta: f64,
         lon: f64,
-        v_rel_enu: &Vector3<f64>,
+        u_v: &Vector3<f64>,
+        speed: f64,
         mass_kg: f64,
     ) -> (Forces, AtmosphereState) {
         let altitude = self.env.shape.altitude_m(r, delta);
@@ -266,7 +334,6 @@ impl Model {
                 mdot += mounted.engine.mass_flow_kg_s(tau);
             }
         }
-        let speed = v_rel_enu.norm();
         let mach = if air.speed_of_sound_m_s > 0.0 {
             speed / air.speed_of_sound_m_s
         } else {
@@ -274,57 +341,14 @@ impl Model {
         };
         let q = dynamic_pressure_pa(air.density_kg_m3, speed);
         let v = &self.vehicle;
-        let table = match v.stages.get(cfg.lowest) {
-            Some(s) if thrust > 0.0 => Some(s.cd_power_on),
-            Some(s) => Some(s.cd_power_off),
-            None => v
-                .payload_cd
-                .or_else(|| v.stages.last().map(|s| s.cd_power_off)),
+        let table = if thrust > 0.0 {
+            cfg.aero.cd_power_on
+        } else {
+            cfg.aero.cd_power_off
         };
         let cd = table.map_or(0.0, |i| v.cd_tables[i].cd_at(mach)) * v.cd_scale;
-        let drag = q * v.reference_area_m2 * cd;
-        let u_v = if speed > 0.0 {
-            v_rel_enu / speed
-        } else {
-            Vector3::zeros()
-        };
-        // Body axis: the thrust direction (along the velocity when none is commanded).
-        let axis = match v.stages.get(cfg.lowest).map(|s| s.pointing) {
-            Some(Pointing::Local {
-                pitch_rad,
-                heading_rad,
-            }) => frames::direction_enu(pitch_rad, heading_rad),
-            Some(Pointing::Relative {
-                epsilon_rad,
-                mu_rad,
-            }) if speed > 0.0 => {
-                // u_phi and u_A from u_v = (cos phi sin A, cos phi cos A, sin phi).
-                let horizontal = u_v.x.hypot(u_v.y);
-                let (sa, ca) = if horizontal > 0.0 {
-                    (u_v.x / horizontal, u_v.y / horizontal)
-                } else {
-                    (0.0, 1.0)
-                };
-                let (sp, cp) = (u_v.z, horizontal);
-                let u_phi = Vector3::new(-sp * sa, -sp * ca, cp);
-                let u_a = Vector3::new(ca, -sa, 0.0);
-                let (se, ce) = epsilon_rad.sin_cos();
-                let (sm, cm) = mu_rad.sin_cos();
-                u_v * (ce * cm) + u_phi * (se * cm) + u_a * sm
-            }
-            Some(Pointing::Inertial { .. }) => match cfg.inertial_direction {
-                Some(d) => LocalHorizon::new(delta, lon + self.theta_rad(t)).to_local(&d),
-                None => u_v,
-            },
-            _ => {
-                if speed > 0.0 {
-                    u_v
-                } else {
-                    // At rest on the rail the thrust points along it: the state's direction.
-                    Vector3::zeros()
-                }
-            }
-        };
+        let drag = q * cfg.aero.area_m2 * cd;
+        let axis = self.axis_enu(cfg, t, delta, lon, u_v);
         let f = (axis * thrust - u_v * drag) / mass_kg;
         let forces = Forces {
             specific_force_enu: f,
@@ -333,7 +357,7 @@ impl Model {
             drag_n: drag,
             mach,
             dynamic_pressure_pa: q,
-            axial_load_g: (thrust - drag * axis.dot(&u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
+            axial_load_g: (thrust - drag * axis.dot(u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
             altitude_m: altitude,
         };
         (forces, air)
@@ -358,24 +382,24 @@ impl Model {
             y[spherical::R],
             y[spherical::LAT],
             y[spherical::LON],
-            &(u_v * v),
+            &u_v,
+            v,
             y[spherical::MASS],
         );
-        let wind = if v > 0.0 {
-            let f = forces.specific_force_enu;
+        let f = forces.specific_force_enu;
+        let wind = if cfg.on_rail {
+            // On the rail (or held on the pad) only the force along it acts; the rail takes the rest.
+            let along = f.dot(&u_v);
+            forces.specific_force_enu = u_v * along;
+            WindAxisForce {
+                along_m_s2: along,
+                ..Default::default()
+            }
+        } else {
             WindAxisForce {
                 along_m_s2: f.dot(&u_v),
                 normal_m_s2: f.dot(&Vector3::new(-sp * sa, -sp * ca, cp)),
                 side_m_s2: f.dot(&Vector3::new(ca, -sa, 0.0)),
-            }
-        } else {
-            // At rest: the thrust acts along the rail (the held direction).
-            let along = forces.thrust_n / y[spherical::MASS];
-            forces.specific_force_enu = u_v * along;
-            forces.axial_load_g = along / STANDARD_GRAVITY_M_S2;
-            WindAxisForce {
-                along_m_s2: along,
-                ..Default::default()
             }
         };
         let dy = spherical::derivatives_with_trig(
@@ -399,14 +423,15 @@ impl Model {
         };
         let pf = frames::inertial_to_planet_fixed(&c, theta, self.env.omega_rad_s);
         let basis_ecef = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad);
-        let v_enu = frames::direction_enu(pf.flight_path_angle_rad, pf.heading_rad) * pf.speed_m_s;
+        let u_v = frames::direction_enu(pf.flight_path_angle_rad, pf.heading_rad);
         let (forces, _) = self.forces(
             cfg,
             t,
             pf.radius_m,
             pf.latitude_rad,
             pf.longitude_rad,
-            &v_enu,
+            &u_v,
+            pf.speed_m_s,
             y[6],
         );
         let f_inertial = frames::rot_z(theta) * basis_ecef.from_local(&forces.specific_force_enu);
@@ -450,6 +475,19 @@ impl Model {
         orbit::elements_from_state(&c.position_m, &c.velocity_m_s, self.env.gravity.mu_m3_s2)
     }
 
+    /// Osculating elements in TEME axes (true equator, mean equinox of date) at `t_s`. The
+    /// dynamics' frame is the mean equator of the epoch, frozen; over a flight of hours the mean
+    /// equator moves by well under 0.001 arcsec, so the epoch's matrix serves.
+    pub fn elements_of_date(&self, t_s: f64, y: &SphericalState) -> orbit::Elements {
+        let c = self.inertial(t_s, y);
+        let m = self.frames.teme;
+        orbit::elements_from_state(
+            &(m * c.position_m),
+            &(m * c.velocity_m_s),
+            self.env.gravity.mu_m3_s2,
+        )
+    }
+
     /// Ground distance from the origin along the great circle on the origin's surface radius, m.
     pub fn downrange_m(&self, y: &SphericalState) -> f64 {
         let (d0, l0, r0) = self.origin;
@@ -463,14 +501,19 @@ impl Model {
 /// The state at the top of the launcher: geodetic site to geocentric, and the launcher's elevation
 /// and azimuth in the geodetic horizon to the geocentric flight-path angle and heading
 /// (models.md §3.2: the plumb line leans by phi_gd - delta toward the equator).
-fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64) {
+/// Also returns the geodetic horizon's axes in geocentric local (east, north, up) components.
+fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64, LocalHorizon) {
     let lat_gd = l.latitude_deg.to_radians();
     let g = earth::geodetic_to_geocentric(lat_gd, l.longitude_deg.to_radians(), l.altitude_m);
     let tilt = earth::vertical_deflection_rad(lat_gd, g.latitude_rad);
-    let d = frames::direction_enu(l.elevation_deg.to_radians(), l.azimuth_deg.to_radians());
     let (st, ct) = tilt.sin_cos();
-    let geocentric = Vector3::new(d.x, d.y * ct + d.z * st, -d.y * st + d.z * ct);
-    let (phi, a) = frames::angles_of_enu(&geocentric);
+    let geodetic = LocalHorizon {
+        east: Vector3::new(1.0, 0.0, 0.0),
+        north: Vector3::new(0.0, ct, -st),
+        up: Vector3::new(0.0, st, ct),
+    };
+    let d = frames::direction_enu(l.elevation_deg.to_radians(), l.azimuth_deg.to_radians());
+    let (phi, a) = frames::angles_of_enu(&geodetic.from_local(&d));
     (
         PlanetFixed {
             radius_m: g.radius_m,
@@ -481,7 +524,28 @@ fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64) {
             heading_rad: a,
         },
         l.rail_length_m,
+        geodetic,
     )
+}
+
+/// The direction at angles epsilon (up, in the vertical plane of `u_v`) and mu (to its right)
+/// from the unit vector `u_v`, local components (models.md §1.1, the seed's Eq. 14):
+/// t = cos e cos m u_v + sin e cos m u_phi + sin m u_A.
+#[inline]
+pub fn relative_direction(u_v: &Vector3<f64>, epsilon_rad: f64, mu_rad: f64) -> Vector3<f64> {
+    // u_phi and u_A from u_v = (cos phi sin A, cos phi cos A, sin phi).
+    let horizontal = u_v.x.hypot(u_v.y);
+    let (sa, ca) = if horizontal > 0.0 {
+        (u_v.x / horizontal, u_v.y / horizontal)
+    } else {
+        (0.0, 1.0)
+    };
+    let (sp, cp) = (u_v.z, horizontal);
+    let u_phi = Vector3::new(-sp * sa, -sp * ca, cp);
+    let u_a = Vector3::new(ca, -sa, 0.0);
+    let (se, ce) = epsilon_rad.sin_cos();
+    let (sm, cm) = mu_rad.sin_cos();
+    u_v * (ce * cm) + u_phi * (se * cm) + u_a * sm
 }
 
 /// A given starting state as planet-fixed spherical coordinates.

@@ -113,6 +113,8 @@ pub struct Tracker {
     pub min_altitude: Peak,
     /// Whether the lowest altitude is being tracked.
     pub track_min_altitude: bool,
+    /// The lowest altitude over the first revolution after insertion (when the coast lasted it).
+    pub revolution_min_altitude: Option<Peak>,
 }
 
 impl Tracker {

@@ -3,12 +3,13 @@
 
 use super::nlp::{Kind, Nlp, Point};
 use super::spec::{Constraint, Op, OptimiseSpec};
+use crate::flight::summary::{self, Summary};
 use crate::flight::{self, FlyOptions};
-use crate::problem::{self, paths, Issue, Problem};
-use crate::report::summary::{self, Summary};
+use crate::problem::{paths, variation, Issue, Problem, Source};
 use indicatif::ProgressBar;
 use serde_json::Value;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 
 /// The objective as the optimisers minimise it.
 #[derive(Debug, Clone)]
@@ -40,7 +41,7 @@ pub struct Measured {
 /// The design problem.
 pub struct DesignProblem {
     base: Value,
-    name: String,
+    source: Arc<Source>,
     /// Variable paths.
     pub paths: Vec<String>,
     lower: Vec<f64>,
@@ -52,8 +53,20 @@ pub struct DesignProblem {
     pub constraints: Vec<Constraint>,
     scales: Vec<f64>,
     tolerance_factor: f64,
+    /// Whether the flights must coast after insertion (a quantity read depends on the coast).
+    coast: bool,
     evaluations: AtomicUsize,
     progress: Option<ProgressBar>,
+}
+
+/// Does a summary quantity depend on the coast after insertion (the revolution of the in-orbit
+/// check, the coast's lowest altitude, the final state)?
+pub fn needs_coast(quantity: &str) -> bool {
+    ["coast_", "final_state", "orbit.", "descent_", "impact_"]
+        .iter()
+        .any(|p| quantity.starts_with(p))
+        || quantity.contains("lowest_altitude")
+        || quantity.contains("in_orbit")
 }
 
 /// Look a quantity up: in the summary first, then among the problem's inputs.
@@ -73,8 +86,9 @@ fn quantity_exists(summary: &Value, problem: &Value, name: &str) -> bool {
 
 impl DesignProblem {
     /// Check the section against the problem and build the program. Every issue is reported.
-    pub fn new(base: Value, name: &str, spec: &OptimiseSpec) -> Result<Self, Vec<Issue>> {
+    pub fn new(base: Value, source: Arc<Source>, spec: &OptimiseSpec) -> Result<Self, Vec<Issue>> {
         let mut issues = Vec::new();
+        let typed = source.problem(&base).ok();
         let mut push = |path: String, found: String, allowed: &str| {
             issues.push(Issue {
                 path,
@@ -97,6 +111,11 @@ impl DesignProblem {
                     format!("\"{}\"", v.path),
                     &format!("allowed: a path to a number ({e})"),
                 );
+            } else if let Some(issue) = typed
+                .as_ref()
+                .and_then(|t| variation::check(t, &v.path, &format!("{p}.path")))
+            {
+                push(issue.path, issue.found, &issue.allowed);
             }
             if !(v.lower.is_finite() && v.upper.is_finite() && v.lower < v.upper) {
                 push(
@@ -237,9 +256,13 @@ impl DesignProblem {
                 }
             })
             .collect();
+        let coast = match &goal {
+            Goal::Quantity { name, .. } => needs_coast(name),
+            Goal::Fit(terms) => terms.iter().any(|(q, _, _)| needs_coast(q)),
+        } || spec.constraints.iter().any(|c| needs_coast(&c.quantity));
         Ok(DesignProblem {
             base,
-            name: name.to_string(),
+            source,
             paths: spec.variables.iter().map(|v| v.path.clone()).collect(),
             lower: spec.variables.iter().map(|v| v.lower).collect(),
             upper: spec.variables.iter().map(|v| v.upper).collect(),
@@ -248,6 +271,7 @@ impl DesignProblem {
             constraints: spec.constraints.clone(),
             scales,
             tolerance_factor: 1.0,
+            coast,
             evaluations: AtomicUsize::new(0),
             progress: None,
         })
@@ -276,7 +300,7 @@ impl DesignProblem {
     /// The typed, validated problem at design `x`.
     pub fn problem_at(&self, x: &[f64]) -> Result<(Problem, Value), String> {
         let v = self.value_at(x).map_err(|e| e.to_string())?;
-        let p = problem::from_value(&v, &self.name).map_err(|e| e.to_string())?;
+        let p = self.source.problem(&v).map_err(|e| e.to_string())?;
         Ok((p, v))
     }
 
@@ -299,6 +323,7 @@ impl DesignProblem {
         let options = FlyOptions {
             record,
             tolerance_factor,
+            coast: self.coast || record,
             ..Default::default()
         };
         let f = flight::fly_with(&p, &options).ok()?;

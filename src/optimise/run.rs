@@ -29,6 +29,9 @@ pub struct Optimum {
     pub objective: ObjectiveRecord,
     /// Design variable path -> value.
     pub design: BTreeMap<String, f64>,
+    /// Each design variable with its bounds, and which bound it ends on: an optimum on a bound
+    /// is a statement about the bound.
+    pub bounds: Vec<BoundRecord>,
     /// Each constraint at the optimum.
     pub constraints: Vec<ConstraintRecord>,
     /// KKT residuals.
@@ -67,6 +70,41 @@ pub struct FitRecord {
     pub value: f64,
     /// (value - target) / sigma.
     pub residual: f64,
+}
+
+/// A design variable against its bounds.
+#[derive(Debug, Clone, Serialize)]
+pub struct BoundRecord {
+    /// Dotted path.
+    pub path: String,
+    /// Value at the optimum.
+    pub value: f64,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// `lower` or `upper` when the value is on that bound (within 1e-6 of the bounds' width),
+    /// else null.
+    pub active: Option<&'static str>,
+}
+
+impl BoundRecord {
+    fn new(path: &str, value: f64, lower: f64, upper: f64) -> Self {
+        let tol = 1e-6 * (upper - lower);
+        BoundRecord {
+            path: path.to_string(),
+            value,
+            lower,
+            upper,
+            active: if value <= lower + tol {
+                Some("lower")
+            } else if value >= upper - tol {
+                Some("upper")
+            } else {
+                None
+            },
+        }
+    }
 }
 
 /// One constraint.
@@ -389,6 +427,12 @@ pub fn run(
             .iter()
             .cloned()
             .zip(x.iter().copied())
+            .collect(),
+        bounds: spec
+            .variables
+            .iter()
+            .zip(&x)
+            .map(|(v, &xi)| BoundRecord::new(&v.path, xi, v.lower, v.upper))
             .collect(),
         constraints,
         kkt,

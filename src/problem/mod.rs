@@ -8,12 +8,16 @@
 pub mod paths;
 mod types;
 pub mod validate;
+pub mod variation;
 
 pub use types::*;
 
+use crate::propulsion::motor_file::{self, MotorCurve, MotorFileError, ThrustUnit};
 use serde_json::Value;
+use std::collections::BTreeMap;
 use std::fmt;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
 /// One thing wrong with a problem: where, what was found, what is allowed.
@@ -127,34 +131,152 @@ pub fn apply_overrides(
     Ok(())
 }
 
-/// Typed problem from JSON, then validated.
-pub fn from_value(value: &Value, name: &str) -> Result<Problem, ProblemError> {
-    let problem: Problem = serde_path_to_error::deserialize(value).map_err(|e| {
-        let path = dotted(e.path());
-        ProblemError::Field {
-            file: name.into(),
-            path: if path.is_empty() {
-                "(top level)".into()
-            } else {
-                path
-            },
-            message: e.into_inner().to_string(),
-        }
-    })?;
-    let issues = validate::validate(&problem);
-    if issues.is_empty() {
-        Ok(problem)
-    } else {
-        Err(ProblemError::Invalid {
-            file: name.into(),
-            issues,
+/// Where a problem came from: its name in messages and the folder its relative files are read
+/// from, with the files read so far (each is read once however often the problem is re-typed, as
+/// the optimiser does for every design).
+#[derive(Debug, Default)]
+pub struct Source {
+    name: String,
+    dir: Option<PathBuf>,
+    motors: Mutex<BTreeMap<MotorKey, MotorResult>>,
+}
+
+type MotorResult = Result<Arc<MotorCurve>, MotorFileError>;
+/// A motor file read: its path, the motor picked and the unit given.
+type MotorKey = (PathBuf, Option<String>, Option<ThrustUnit>);
+
+impl Source {
+    /// The source of a problem file: relative files are taken from its folder.
+    pub fn file(file: &Path) -> Arc<Source> {
+        Arc::new(Source {
+            name: file.display().to_string(),
+            dir: Some(
+                file.parent()
+                    .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            ),
+            motors: Mutex::default(),
         })
     }
+
+    /// A problem with no file (relative files are taken from the working directory).
+    pub fn named(name: &str) -> Arc<Source> {
+        Arc::new(Source {
+            name: name.to_string(),
+            ..Default::default()
+        })
+    }
+
+    /// The problem's name in messages.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// A path named in the problem, resolved against the problem's folder.
+    pub fn resolve(&self, file: &str) -> PathBuf {
+        let p = PathBuf::from(file);
+        match &self.dir {
+            Some(d) if p.is_relative() => d.join(p),
+            _ => p,
+        }
+    }
+
+    fn motor(&self, f: &ThrustFile) -> MotorResult {
+        let path = self.resolve(&f.file);
+        let key = (path.clone(), f.motor.clone(), f.unit);
+        let mut cache = self.motors.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(hit) = cache.get(&key) {
+            return hit.clone();
+        }
+        let read = std::fs::read_to_string(&path)
+            .map_err(|e| MotorFileError {
+                file: f.file.clone(),
+                line: None,
+                message: format!("cannot be read ({e}; looked for {})", path.display()),
+            })
+            .and_then(|text| {
+                let ext = path.extension().map(|e| e.to_string_lossy().to_lowercase());
+                match ext.as_deref() {
+                    Some("eng") => motor_file::read_eng(&text, &f.file, f.motor.as_deref()),
+                    Some("csv") => motor_file::read_csv(&text, &f.file, f.unit),
+                    _ => Err(MotorFileError {
+                        file: f.file.clone(),
+                        line: None,
+                        message: "has neither the .eng (RASP) nor the .csv extension".into(),
+                    }),
+                }
+            })
+            .map(Arc::new);
+        cache.insert(key, read.clone());
+        read
+    }
+
+    /// Read the files a typed problem names into it; the issues of those that cannot be read.
+    fn load_files(&self, p: &mut Problem) -> Vec<Issue> {
+        let mut issues = Vec::new();
+        for (si, s) in p.vehicle.stages.iter_mut().enumerate() {
+            for (ei, e) in s.engines.iter_mut().enumerate() {
+                if let Some(f) = &e.thrust_file {
+                    match self.motor(f) {
+                        Ok(c) => e.loaded_curve = Some(c),
+                        Err(err) => issues.push(Issue {
+                            path: format!("vehicle.stages.{si}.engines.{ei}.thrust_file.file"),
+                            found: format!("\"{}\"", f.file),
+                            allowed: format!("a readable thrust curve: {err}"),
+                        }),
+                    }
+                }
+            }
+        }
+        issues
+    }
+
+    /// The typed, validated problem of a JSON value.
+    pub fn problem(&self, value: &Value) -> Result<Problem, ProblemError> {
+        let name = &self.name;
+        let mut problem: Problem = serde_path_to_error::deserialize(value).map_err(|e| {
+            let path = dotted(e.path());
+            ProblemError::Field {
+                file: name.clone(),
+                path: if path.is_empty() {
+                    "(top level)".into()
+                } else {
+                    path
+                },
+                message: e.into_inner().to_string(),
+            }
+        })?;
+        let mut issues = self.load_files(&mut problem);
+        issues.extend(validate::validate(&problem));
+        if issues.is_empty() {
+            Ok(problem)
+        } else {
+            Err(ProblemError::Invalid {
+                file: name.clone(),
+                issues,
+            })
+        }
+    }
+}
+
+/// Typed problem from JSON, then validated (relative files from the working directory).
+pub fn from_value(value: &Value, name: &str) -> Result<Problem, ProblemError> {
+    Source::named(name).problem(value)
 }
 
 /// Read, override, type and validate a problem file.
 pub fn load(file: &Path, overrides: &[(String, f64)]) -> Result<(Problem, Value), ProblemError> {
-    let name = file.display().to_string();
+    let source = Source::file(file);
+    let (p, v) = load_from(&source, file, overrides)?;
+    Ok((p, v))
+}
+
+/// As [`load`], with the source the problem's files are read through.
+pub fn load_from(
+    source: &Source,
+    file: &Path,
+    overrides: &[(String, f64)],
+) -> Result<(Problem, Value), ProblemError> {
+    let name = source.name().to_string();
     let mut value = read_json(file)?;
     // A `--set` may name a field the file leaves at its default; the typed reading decides
     // whether such a field exists.
@@ -171,7 +293,7 @@ pub fn load(file: &Path, overrides: &[(String, f64)]) -> Result<(Problem, Value)
             }
         }
     }
-    match from_value(&value, &name) {
+    match source.problem(&value) {
         Err(ProblemError::Field { path, message, .. })
             if added.contains(&path) && message.starts_with("unknown field") =>
         {
@@ -189,7 +311,18 @@ pub fn load(file: &Path, overrides: &[(String, f64)]) -> Result<(Problem, Value)
                 },
             })
         }
-        other => Ok((other?, value)),
+        Ok(p) => {
+            let issues: Vec<Issue> = overrides
+                .iter()
+                .filter_map(|(path, _)| variation::check(&p, path, "--set"))
+                .collect();
+            if issues.is_empty() {
+                Ok((p, value))
+            } else {
+                Err(ProblemError::Invalid { file: name, issues })
+            }
+        }
+        Err(e) => Err(e),
     }
 }
 

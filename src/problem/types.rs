@@ -5,8 +5,10 @@ use crate::aero::CdTable;
 use crate::atmosphere::AtmosphereKind;
 use crate::earth::EarthShape;
 use crate::gravity::{GravityConstants, GravityModel};
+use crate::propulsion::motor_file::{MotorCurve, ThrustUnit};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 fn default_true() -> bool {
     true
@@ -72,7 +74,8 @@ pub struct Launch {
     /// Height above the WGS84 ellipsoid, m.
     #[serde(default)]
     pub altitude_m: f64,
-    /// Length of the rail or tower the vehicle is guided along, m (> 0).
+    /// Length of the rail or tower the vehicle is guided along, m (>= 0; 0: a pad, no rail: the
+    /// vehicle is held down until its thrust exceeds its weight, then flies from rest).
     pub rail_length_m: f64,
     /// Launcher elevation above the local geodetic horizontal (plumb-line), deg, 0 < e <= 90.
     pub elevation_deg: f64,
@@ -171,10 +174,14 @@ impl Default for Environment {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Vehicle {
-    /// Reference area of the Cd tables, m^2 (> 0).
+    /// Reference area of the Cd tables, m^2 (> 0): the default of every stage and of the payload.
     pub reference_area_m2: f64,
     /// Payload mass, kg (>= 0); stays on after the last separation.
     pub payload_mass_kg: f64,
+    /// Reference area of the payload alone, after the last separation, m^2 (default
+    /// `reference_area_m2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload_reference_area_m2: Option<f64>,
     /// A factor on every Cd (default 1).
     #[serde(default = "default_one")]
     pub cd_scale: f64,
@@ -202,6 +209,16 @@ pub struct Jettison {
     pub mass_kg: f64,
     /// When.
     pub at: Trigger,
+    /// From the jettison until the lowest stage separates, its Cd table while thrusting (a fairing
+    /// gone changes the nose).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_power_on: Option<String>,
+    /// ... and while coasting (default: the new `cd_power_on`, or the stage's own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cd_power_off: Option<String>,
+    /// ... and the reference area of those tables, m^2 (default: the stage's own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_area_m2: Option<f64>,
 }
 
 /// One stage.
@@ -218,6 +235,9 @@ pub struct Stage {
     /// When it separates (default: at its own burnout).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub separation: Option<Trigger>,
+    /// Reference area of this stage's Cd tables, m^2 (default `vehicle.reference_area_m2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference_area_m2: Option<f64>,
     /// Cd table while this is the lowest stage and any engine burns.
     pub cd_power_on: String,
     /// Cd table while this is the lowest stage and no engine burns (default: `cd_power_on`).
@@ -233,24 +253,48 @@ pub struct Stage {
 #[serde(deny_unknown_fields)]
 pub struct ThrustDirection {
     /// `velocity` (default: along the relative velocity, the zero-lift gravity turn), `local` (pitch
-    /// and heading held in the local horizon), `inertial` (the pitch and heading of the local
-    /// horizon when this stage becomes the lowest, then held fixed in inertial space: a
-    /// spin-stabilised stage) or `relative` (at the angles epsilon and mu from the velocity).
+    /// and heading held in the local horizon), `inertial` (an attitude held fixed in inertial
+    /// space, taken in `frame`: a spin-stabilised stage re-pointed before it fires), `inherit`
+    /// (the body axis of the stack it separates from, held in inertial space: a spin-stabilised
+    /// stage with no attitude control of its own) or `relative` (at the angles epsilon and mu from
+    /// the velocity).
     #[serde(default)]
     pub mode: ThrustMode,
-    /// Pitch above the local horizontal, deg (modes `local` and `inertial`).
+    /// Pitch above the horizontal, deg (modes `local` and `inertial` in frames `local` and
+    /// `launch`: there, the elevation in the launch point's geodetic horizon).
     #[serde(default)]
     pub pitch_deg: f64,
-    /// Heading from north, clockwise, deg (modes `local` and `inertial`).
+    /// Heading from north, clockwise, deg (as `pitch_deg`; in frame `launch`, the azimuth).
     #[serde(default)]
     pub heading_deg: f64,
-    /// Mode `relative`: the paper's thrust angle epsilon, from the velocity toward the up side of
-    /// the vertical plane, deg.
+    /// Mode `relative`, and `inertial` in frame `velocity`: the angle from the velocity toward the
+    /// up side of the vertical plane (the seed paper's epsilon), deg.
     #[serde(default)]
     pub epsilon_deg: f64,
-    /// Mode `relative`: the paper's thrust angle mu, from the velocity toward its right, deg.
+    /// ... and the angle from the velocity toward its right (the paper's mu), deg.
     #[serde(default)]
     pub mu_deg: f64,
+    /// Mode `inertial`: the frame the attitude is given in (default `local`).
+    #[serde(default)]
+    pub frame: AttitudeFrame,
+    /// Mode `inertial`: when the attitude is acquired (default: when this stage becomes the
+    /// lowest); before, the stage keeps the axis of the stack it separated from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capture: Option<Trigger>,
+}
+
+/// The frame of a held inertial attitude.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum AttitudeFrame {
+    /// `pitch_deg` and `heading_deg` in the local (geocentric) horizon at the capture.
+    #[default]
+    Local,
+    /// `pitch_deg` (elevation, negative: depression) and `heading_deg` (azimuth) in the launch
+    /// point's geodetic horizon at lift-off, as range documents give attitudes.
+    Launch,
+    /// `epsilon_deg` and `mu_deg` from the air-relative velocity at the capture.
+    Velocity,
 }
 
 /// Thrust direction modes.
@@ -264,6 +308,8 @@ pub enum ThrustMode {
     Local,
     /// Fixed in inertial space.
     Inertial,
+    /// The axis of the stack at separation, held in inertial space.
+    Inherit,
     /// At angles epsilon and mu from the velocity (the seed paper's Eq. 14).
     Relative,
 }
@@ -274,21 +320,32 @@ pub enum ThrustMode {
 pub struct Engine {
     /// Name, used in events (`<name>_ignition`, `<name>_burnout`).
     pub name: String,
-    /// Propellant burnt, kg (> 0).
-    pub propellant_mass_kg: f64,
-    /// Burn time, s: required for a constant thrust; with a table, rescales its time axis (same
-    /// impulse: a shorter burn of the same propellant gives more thrust).
+    /// Propellant burnt, kg (> 0); a RASP file's header gives it when this is left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub propellant_mass_kg: Option<f64>,
+    /// Burn time, s. A constant thrust is given by two of `thrust_n`, `isp_s` and `burn_time_s`;
+    /// with a curve (`thrust_table`, `thrust_file`), re-designs the grain for this burn time at the
+    /// same vacuum impulse.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub burn_time_s: Option<f64>,
-    /// Constant thrust at the rating condition, N (give this or `isp_s`).
+    /// Constant thrust at the rating condition, N.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_n: Option<f64>,
-    /// Specific impulse at the rating condition, s: thrust = m_p g0 Isp / t_b.
+    /// Specific impulse at the rating condition, s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub isp_s: Option<f64>,
-    /// Thrust against time from ignition, instead of a constant thrust.
+    /// Thrust against time from ignition, at the rating condition, instead of a constant thrust.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thrust_table: Option<ThrustTable>,
+    /// A thrust curve from a file beside the problem, at the rating condition.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thrust_file: Option<ThrustFile>,
+    /// Scale the curve (table or file) so that its impulse at the rating condition is this, N s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub total_impulse_ns: Option<f64>,
+    /// The curve of `thrust_file`, read when the problem is loaded.
+    #[serde(skip)]
+    pub loaded_curve: Option<Arc<MotorCurve>>,
     /// `sea_level` (default) or `vacuum`: the condition thrust and Isp are given at.
     #[serde(default)]
     pub rating: Rating,
@@ -300,11 +357,25 @@ pub struct Engine {
     pub ignition: Trigger,
 }
 
+/// A thrust curve in a file: RASP `.eng` or CSV (by the file's extension).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ThrustFile {
+    /// The file; a relative path is taken from the problem file's folder.
+    pub file: String,
+    /// CSV only: the thrust unit, `N`, `kgf` or `lbf`, when the header does not name it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unit: Option<ThrustUnit>,
+    /// RASP only: the motor, when the file holds several.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor: Option<String>,
+}
+
 /// A thrust-versus-time table.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ThrustTable {
-    /// Times from ignition, s: from 0, strictly increasing.
+    /// Times from ignition, s: from 0 (or later: then from zero thrust at 0), strictly increasing.
     pub time_s: Vec<f64>,
     /// Thrust at each time, N (>= 0).
     pub thrust_n: Vec<f64>,
@@ -321,17 +392,22 @@ pub enum Rating {
     Vacuum,
 }
 
-/// "At `delay_s` after event `after`".
+/// "At `delay_s` after event `after`, once every condition of `when` holds".
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Trigger {
     /// The event: `liftoff` (default), `rail_exit`, `pitch_over`, `apogee`, `<engine>_ignition`,
-    /// `<engine>_burnout`, `<stage>_burnout`, `<stage>_separation`, or `never`.
+    /// `<engine>_burnout`, `<stage>_burnout`, `<stage>_separation`, `<jettison>_jettison`, or
+    /// `never`.
     #[serde(default = "default_liftoff")]
     pub after: String,
     /// Delay after it, s (>= 0).
     #[serde(default)]
     pub delay_s: f64,
+    /// Conditions on the flight, all of which must hold: the trigger fires at `after` + `delay_s`
+    /// if they hold then, or else at the moment the last of them comes to hold.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub when: Vec<Condition>,
 }
 
 impl Default for Trigger {
@@ -339,8 +415,48 @@ impl Default for Trigger {
         Trigger {
             after: default_liftoff(),
             delay_s: 0.0,
+            when: Vec::new(),
         }
     }
+}
+
+/// A condition on the flight: `quantity op value`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Condition {
+    /// What is compared.
+    pub quantity: ConditionQuantity,
+    /// `>=` or `<=`.
+    pub op: ConditionOp,
+    /// The value, in the quantity's unit.
+    pub value: f64,
+}
+
+/// The quantities a condition can compare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConditionQuantity {
+    /// Altitude above the ellipsoid, m.
+    AltitudeM,
+    /// Dynamic pressure of the air-relative speed, Pa.
+    DynamicPressurePa,
+    /// Mach number.
+    Mach,
+    /// Speed relative to the Earth, m/s.
+    SpeedMS,
+    /// Flight-path angle, deg.
+    FlightPathAngleDeg,
+}
+
+/// The comparison of a condition.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ConditionOp {
+    /// At least.
+    #[serde(rename = ">=")]
+    AtLeast,
+    /// At most.
+    #[serde(rename = "<=")]
+    AtMost,
 }
 
 /// Sequence settings beyond the engines' and stages' own triggers.
@@ -358,7 +474,7 @@ pub struct Sequence {
 pub struct PitchOver {
     /// Time after lift-off, s (>= 0).
     pub time_s: f64,
-    /// Kick, deg (0..90).
+    /// Kick, deg (-89..89): positive lowers the flight-path angle, negative raises it.
     pub kick_deg: f64,
 }
 
@@ -434,16 +550,29 @@ pub struct Stop {
     #[serde(default = "default_max_time")]
     pub max_time_s: f64,
     /// With `at: burnout`: after the last burnout (the insertion), coast this many orbital periods
-    /// of the insertion orbit, drag on, tracking the lowest altitude (default 0: stop at insertion).
-    #[serde(default)]
-    pub coast_orbits: f64,
-    /// "In orbit" means eccentricity below 1 and a perigee altitude at least this, m (default 100 km).
-    #[serde(default = "default_perigee_floor")]
-    pub orbit_perigee_floor_m: f64,
+    /// of the insertion orbit, drag on, tracking the lowest altitude (default 1 with `at: burnout`,
+    /// which decides `insertion.in_orbit`; 0 stops at insertion).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coast_orbits: Option<f64>,
+    /// "In orbit": a bound insertion orbit whose lowest altitude over the first revolution, flown
+    /// with drag, is at least this, m (default 150 km).
+    #[serde(default = "default_orbit_floor")]
+    pub orbit_floor_m: f64,
 }
 
-fn default_perigee_floor() -> f64 {
-    100_000.0
+fn default_orbit_floor() -> f64 {
+    150_000.0
+}
+
+impl Stop {
+    /// Orbital periods coasted after insertion.
+    pub fn coast_orbits(&self) -> f64 {
+        match (self.coast_orbits, self.at) {
+            (Some(n), _) => n,
+            (None, StopAt::Burnout) => 1.0,
+            (None, _) => 0.0,
+        }
+    }
 }
 
 fn default_max_time() -> f64 {
@@ -455,8 +584,8 @@ impl Default for Stop {
         Stop {
             at: StopAt::default(),
             max_time_s: default_max_time(),
-            coast_orbits: 0.0,
-            orbit_perigee_floor_m: default_perigee_floor(),
+            coast_orbits: None,
+            orbit_floor_m: default_orbit_floor(),
         }
     }
 }

@@ -1,6 +1,6 @@
 //! Range and consistency checks on a typed problem. Every issue is collected, not only the first.
 
-use super::{Engine, Issue, Problem, Stage, Trigger};
+use super::{AttitudeFrame, ConditionQuantity, Engine, Issue, Problem, Stage, ThrustMode, Trigger};
 use crate::aero::CdTable;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -101,7 +101,7 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
             "deg",
         );
         c.range("launch.altitude_m", l.altitude_m, -500.0, 10_000.0, "m");
-        c.positive("launch.rail_length_m", l.rail_length_m, 10_000.0, "m");
+        c.range("launch.rail_length_m", l.rail_length_m, 0.0, 10_000.0, "m");
         c.positive("launch.elevation_deg", l.elevation_deg, 90.0, "deg");
         c.range("launch.azimuth_deg", l.azimuth_deg, -360.0, 360.0, "deg");
         c.epoch("launch.epoch_utc", &l.epoch_utc);
@@ -220,7 +220,7 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
         c.range(
             "sequence.pitch_over.kick_deg",
             po.kick_deg,
-            0.0,
+            -89.0,
             89.0,
             "deg",
         );
@@ -244,27 +244,26 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
         );
     }
     c.positive("stop.max_time_s", p.stop.max_time_s, 1e8, "s");
-    c.range("stop.coast_orbits", p.stop.coast_orbits, 0.0, 1e4, "orbits");
-    if p.stop.coast_orbits > 0.0 && p.stop.at != super::StopAt::Burnout {
-        c.push(
-            "stop.coast_orbits",
-            p.stop.coast_orbits,
-            "allowed: 0 unless stop.at is \"burnout\" (the coast starts at insertion)",
-        );
+    if let Some(n) = p.stop.coast_orbits {
+        c.range("stop.coast_orbits", n, 0.0, 1e4, "orbits");
+        if n > 0.0 && p.stop.at != super::StopAt::Burnout {
+            c.push(
+                "stop.coast_orbits",
+                n,
+                "allowed: 0 unless stop.at is \"burnout\" (the coast starts at insertion)",
+            );
+        }
     }
-    c.range(
-        "stop.orbit_perigee_floor_m",
-        p.stop.orbit_perigee_floor_m,
-        0.0,
-        1e8,
-        "m",
-    );
+    c.range("stop.orbit_floor_m", p.stop.orbit_floor_m, 0.0, 1e8, "m");
     c.issues
 }
 
 fn vehicle(c: &mut Checker, p: &Problem) {
     let v = &p.vehicle;
     c.positive("vehicle.reference_area_m2", v.reference_area_m2, 1e3, "m^2");
+    if let Some(a) = v.payload_reference_area_m2 {
+        c.positive("vehicle.payload_reference_area_m2", a, 1e3, "m^2");
+    }
     c.range("vehicle.payload_mass_kg", v.payload_mass_kg, 0.0, 1e7, "kg");
     c.positive("vehicle.cd_scale", v.cd_scale, 100.0, "");
     for (name, t) in &v.cd_tables {
@@ -325,6 +324,17 @@ fn vehicle(c: &mut Checker, p: &Problem) {
         let jp = format!("vehicle.jettisons.{ji}");
         c.positive(&format!("{jp}.mass_kg"), j.mass_kg, 1e7, "kg");
         trigger(c, &format!("{jp}.at"), &j.at, &events);
+        for (field, t) in [
+            ("cd_power_on", &j.cd_power_on),
+            ("cd_power_off", &j.cd_power_off),
+        ] {
+            if let Some(t) = t {
+                known_table(c, &format!("{jp}.{field}"), t);
+            }
+        }
+        if let Some(a) = j.reference_area_m2 {
+            c.positive(&format!("{jp}.reference_area_m2"), a, 1e3, "m^2");
+        }
     }
     cycles(c, p);
 }
@@ -343,6 +353,9 @@ fn event_names(p: &Problem) -> BTreeSet<String> {
     }
     for s in &p.vehicle.stages {
         out.insert(format!("{}_separation", s.name));
+        if s.thrust_direction.capture.is_some() {
+            out.insert(format!("{}_attitude", s.name));
+        }
         if !s.engines.is_empty() {
             out.insert(format!("{}_burnout", s.name));
         }
@@ -355,6 +368,16 @@ fn event_names(p: &Problem) -> BTreeSet<String> {
 }
 
 fn trigger(c: &mut Checker, path: &str, t: &Trigger, events: &BTreeSet<String>) {
+    for (i, w) in t.when.iter().enumerate() {
+        let (lo, hi) = match w.quantity {
+            ConditionQuantity::AltitudeM => (-1e4, 1e9),
+            ConditionQuantity::DynamicPressurePa => (0.0, 1e8),
+            ConditionQuantity::Mach => (0.0, 100.0),
+            ConditionQuantity::SpeedMS => (0.0, 1e5),
+            ConditionQuantity::FlightPathAngleDeg => (-90.0, 90.0),
+        };
+        c.range(&format!("{path}.when.{i}.value"), w.value, lo, hi, "");
+    }
     if !events.contains(&t.after) {
         let list: Vec<&str> = events.iter().map(String::as_str).collect();
         c.push(
@@ -376,6 +399,9 @@ fn stage(
 ) {
     let sp = format!("vehicle.stages.{si}");
     c.positive(&format!("{sp}.dry_mass_kg"), s.dry_mass_kg, 1e7, "kg");
+    if let Some(a) = s.reference_area_m2 {
+        c.positive(&format!("{sp}.reference_area_m2"), a, 1e3, "m^2");
+    }
     known_table(c, &format!("{sp}.cd_power_on"), &s.cd_power_on);
     if let Some(t) = &s.cd_power_off {
         known_table(c, &format!("{sp}.cd_power_off"), t);
@@ -418,19 +444,42 @@ fn stage(
         90.0,
         "deg",
     );
+    if td.mode == ThrustMode::Inertial {
+        if td.frame == AttitudeFrame::Launch && p.launch.is_none() {
+            c.push(
+                &format!("{sp}.thrust_direction.frame"),
+                "\"launch\" without a `launch`",
+                "allowed: \"local\" or \"velocity\" for a flight from a given state",
+            );
+        }
+        if let Some(t) = &td.capture {
+            trigger(c, &format!("{sp}.thrust_direction.capture"), t, events);
+        }
+    } else if td.capture.is_some() || td.frame != AttitudeFrame::Local {
+        c.push(
+            &format!("{sp}.thrust_direction"),
+            "`frame` or `capture` with a mode other than \"inertial\"",
+            "allowed: frame and capture with mode \"inertial\" only",
+        );
+    }
     for (ei, e) in s.engines.iter().enumerate() {
         engine(c, &format!("{sp}.engines.{ei}"), e, events);
     }
-    let _ = p;
 }
 
 fn engine(c: &mut Checker, path: &str, e: &Engine, events: &BTreeSet<String>) {
-    c.positive(
-        &format!("{path}.propellant_mass_kg"),
-        e.propellant_mass_kg,
-        1e7,
-        "kg",
-    );
+    match e.propellant_mass_kg {
+        Some(m) => c.positive(&format!("{path}.propellant_mass_kg"), m, 1e7, "kg"),
+        None if e
+            .loaded_curve
+            .as_ref()
+            .is_some_and(|m| m.propellant_mass_kg.is_some()) => {}
+        None => c.push(
+            &format!("{path}.propellant_mass_kg"),
+            "nothing",
+            "allowed: the propellant burnt in kg (required unless a RASP thrust_file's header gives it)",
+        ),
+    }
     c.range(
         &format!("{path}.nozzle_exit_area_m2"),
         e.nozzle_exit_area_m2,
@@ -441,67 +490,91 @@ fn engine(c: &mut Checker, path: &str, e: &Engine, events: &BTreeSet<String>) {
     if let Some(b) = e.burn_time_s {
         c.positive(&format!("{path}.burn_time_s"), b, 1e5, "s");
     }
-    match &e.thrust_table {
-        None => {
-            if e.burn_time_s.is_none() {
-                c.push(
-                    &format!("{path}.burn_time_s"),
-                    "nothing",
-                    "allowed: a burn time in s (required without a thrust_table)",
-                );
-            }
-            match (e.thrust_n, e.isp_s) {
-                (Some(f), None) => c.positive(&format!("{path}.thrust_n"), f, 1e9, "N"),
-                (None, Some(isp)) => c.positive(&format!("{path}.isp_s"), isp, 1000.0, "s"),
-                _ => c.push(
-                    &format!("{path}.thrust_n"),
-                    if e.thrust_n.is_some() {
-                        "both thrust_n and isp_s"
-                    } else {
-                        "neither thrust_n nor isp_s"
-                    },
-                    "allowed: exactly one of thrust_n and isp_s",
-                ),
-            }
-        }
-        Some(t) => {
+    if let Some(i) = e.total_impulse_ns {
+        c.positive(&format!("{path}.total_impulse_ns"), i, 1e12, "N s");
+    }
+    match (&e.thrust_table, &e.thrust_file) {
+        (Some(_), Some(_)) => c.push(
+            &format!("{path}.thrust_file"),
+            "both thrust_table and thrust_file",
+            "allowed: one curve",
+        ),
+        (None, None) => constant_engine(c, path, e),
+        (table, _) => {
             if e.thrust_n.is_some() || e.isp_s.is_some() {
                 c.push(
-                    &format!("{path}.thrust_table"),
-                    "a thrust_table with thrust_n or isp_s",
-                    "allowed: a table alone (mass flow follows the table and the propellant)",
+                    &format!("{path}.thrust_n"),
+                    "a thrust curve with thrust_n or isp_s",
+                    "allowed: a curve alone (mass flow follows the curve and the propellant)",
                 );
             }
-            let tp = format!("{path}.thrust_table");
-            if t.time_s.len() < 2 || t.time_s.len() != t.thrust_n.len() {
-                c.push(
-                    &tp,
-                    format!("{} times and {} thrusts", t.time_s.len(), t.thrust_n.len()),
-                    "allowed: the same number (at least 2) of each",
-                );
-            } else {
-                if t.time_s[0] != 0.0 {
-                    c.push(
-                        &format!("{tp}.time_s.0"),
-                        t.time_s[0],
-                        "allowed: 0 (tables start at ignition)",
-                    );
-                }
-                increasing(c, &format!("{tp}.time_s"), &t.time_s, 0.0, 1e5);
-                for (i, &f) in t.thrust_n.iter().enumerate() {
-                    c.range(&format!("{tp}.thrust_n.{i}"), f, 0.0, 1e9, "N");
-                }
-                if !t.thrust_n.iter().any(|&f| f > 0.0) {
-                    c.push(
-                        &format!("{tp}.thrust_n"),
-                        "no positive thrust",
-                        "allowed: some thrust above 0",
-                    );
-                }
+            if let Some(t) = table {
+                thrust_table(c, &format!("{path}.thrust_table"), &t.time_s, &t.thrust_n);
             }
         }
     }
     trigger(c, &format!("{path}.ignition"), &e.ignition, events);
+}
+
+/// A constant-thrust engine: exactly two of thrust_n, isp_s and burn_time_s.
+fn constant_engine(c: &mut Checker, path: &str, e: &Engine) {
+    if e.total_impulse_ns.is_some() {
+        c.push(
+            &format!("{path}.total_impulse_ns"),
+            "a total impulse without a thrust curve",
+            "allowed: total_impulse_ns scales a thrust_table or thrust_file",
+        );
+    }
+    let given = [
+        e.thrust_n.is_some(),
+        e.isp_s.is_some(),
+        e.burn_time_s.is_some(),
+    ];
+    if given.iter().filter(|g| **g).count() != 2 {
+        let named: Vec<&str> = ["thrust_n", "isp_s", "burn_time_s"]
+            .iter()
+            .zip(given)
+            .filter(|(_, g)| *g)
+            .map(|(n, _)| *n)
+            .collect();
+        c.push(
+            path,
+            if named.is_empty() {
+                "none of thrust_n, isp_s, burn_time_s".to_string()
+            } else {
+                named.join(", ")
+            },
+            "allowed: exactly two of thrust_n, isp_s and burn_time_s (the third follows from them and the propellant), or a thrust_table or thrust_file",
+        );
+    }
+    if let Some(f) = e.thrust_n {
+        c.positive(&format!("{path}.thrust_n"), f, 1e9, "N");
+    }
+    if let Some(isp) = e.isp_s {
+        c.positive(&format!("{path}.isp_s"), isp, 1000.0, "s");
+    }
+}
+
+fn thrust_table(c: &mut Checker, tp: &str, time_s: &[f64], thrust_n: &[f64]) {
+    if time_s.len() < 2 || time_s.len() != thrust_n.len() {
+        c.push(
+            tp,
+            format!("{} times and {} thrusts", time_s.len(), thrust_n.len()),
+            "allowed: the same number (at least 2) of each",
+        );
+        return;
+    }
+    increasing(c, &format!("{tp}.time_s"), time_s, 0.0, 1e5);
+    for (i, &f) in thrust_n.iter().enumerate() {
+        c.range(&format!("{tp}.thrust_n.{i}"), f, 0.0, 1e9, "N");
+    }
+    if !thrust_n.iter().any(|&f| f > 0.0) {
+        c.push(
+            &format!("{tp}.thrust_n"),
+            "no positive thrust",
+            "allowed: some thrust above 0",
+        );
+    }
 }
 
 /// Triggers that wait on each other in a ring never fire: report the ring.

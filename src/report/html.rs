@@ -1,7 +1,7 @@
 //! `report.html`: a static page (no server, no JavaScript) with the summary, the events and the
 //! figures of one run.
 
-use super::summary::Summary;
+use crate::flight::summary::Summary;
 
 use super::escape;
 
@@ -76,10 +76,10 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
                     .apogee_altitude_m
                     .map_or("unbound".into(), |a| format!("{:.1}", a / 1e3)),
                 i.orbit.inclination_deg,
-                if i.in_orbit {
-                    "in orbit"
-                } else {
-                    "not in orbit"
+                match i.in_orbit {
+                    Some(true) => "in orbit",
+                    Some(false) => "not in orbit",
+                    None => "in orbit not decided: no revolution flown",
                 }
             ),
         );
@@ -160,8 +160,18 @@ pub fn optimum_table(o: &crate::optimise::run::Optimum) -> String {
             o.objective.quantity.clone().unwrap_or_default()
         ),
     );
-    for (path, value) in &o.design {
-        row(&mut out, path, format!("{value}"));
+    for b in &o.bounds {
+        row(
+            &mut out,
+            &b.path,
+            match b.active {
+                Some(side) => format!(
+                    "{} (on its {side} bound: {} to {})",
+                    b.value, b.lower, b.upper
+                ),
+                None => format!("{} ({} to {})", b.value, b.lower, b.upper),
+            },
+        );
     }
     out.push_str("</table>\n");
     if !o.constraints.is_empty() {

@@ -8,7 +8,6 @@
 pub mod html;
 pub mod kml;
 pub mod plots;
-pub mod summary;
 pub mod tables;
 
 use std::io::Write;

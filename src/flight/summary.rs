@@ -1,9 +1,54 @@
-//! `summary.json`: the figures of a flight a user looks at first.
+//! The summary of a flight (`summary.json`): the figures a user looks at first, and the quantities
+//! the optimiser reads by their dotted names.
 
+use super::{EventRecord, Flight, Peak};
 use crate::dynamics::spherical;
-use crate::flight::{EventRecord, Flight, Peak};
-use crate::report::tables::{event_rows, EventRow};
 use serde::Serialize;
+
+/// One row of `events.csv`.
+#[derive(Debug, Clone, Serialize)]
+pub struct EventRow {
+    /// Event name.
+    pub name: String,
+    /// Time, s.
+    pub time_s: f64,
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Ground distance from the start, m.
+    pub downrange_m: f64,
+    /// Planet-relative speed, m/s.
+    pub speed_m_s: f64,
+    /// Flight-path angle, deg.
+    pub flight_path_angle_deg: f64,
+    /// Heading, deg.
+    pub azimuth_deg: f64,
+    /// Geocentric latitude, deg.
+    pub latitude_deg: f64,
+    /// Longitude, deg.
+    pub longitude_deg: f64,
+    /// Mass after the event, kg.
+    pub mass_kg: f64,
+}
+
+/// The events of a flight as rows.
+pub fn event_rows(flight: &Flight) -> Vec<EventRow> {
+    flight
+        .events
+        .iter()
+        .map(|e| EventRow {
+            name: e.name.clone(),
+            time_s: e.time_s,
+            altitude_m: e.altitude_m,
+            downrange_m: e.downrange_m,
+            speed_m_s: e.state[spherical::SPEED],
+            flight_path_angle_deg: e.state[spherical::FPA].to_degrees(),
+            azimuth_deg: e.state[spherical::HEADING].to_degrees().rem_euclid(360.0),
+            latitude_deg: e.state[spherical::LAT].to_degrees(),
+            longitude_deg: e.state[spherical::LON].to_degrees(),
+            mass_kg: e.state[spherical::MASS],
+        })
+        .collect()
+}
 
 /// The whole summary.
 #[derive(Debug, Clone, Serialize)]
@@ -114,10 +159,17 @@ pub struct Insertion {
     pub time_s: f64,
     /// Altitude there, m.
     pub altitude_m: f64,
-    /// Eccentricity below 1 and perigee at least `stop.orbit_perigee_floor_m`.
-    pub in_orbit: bool,
-    /// The elements (J2000).
+    /// A bound orbit whose lowest altitude over the first revolution (flown with drag) is at least
+    /// `stop.orbit_floor_m`; null when the revolution was not flown (`stop.coast_orbits` below 1).
+    pub in_orbit: Option<bool>,
+    /// The lowest altitude above the ellipsoid over the first revolution after insertion, m (null
+    /// when not flown; 0 when the vehicle came down within it).
+    pub lowest_altitude_m: Option<f64>,
+    /// The osculating elements in J2000 axes (mean equator and equinox of J2000).
     pub orbit: OrbitSummary,
+    /// The same orbit in TEME axes (true equator, mean equinox of date): the frame of catalogue
+    /// (two-line) elements, whose inclinations refer to the equator of date.
+    pub orbit_of_date: OrbitSummary,
 }
 
 /// Osculating elements.
@@ -166,9 +218,31 @@ fn at<'a>(flight: &'a Flight, name: &str) -> Option<&'a EventRecord> {
     flight.event(name)
 }
 
+fn insertion(flight: &Flight, e: &EventRecord) -> Insertion {
+    let model = &flight.model;
+    let mu = model.env.gravity.mu_m3_s2;
+    let el = model.elements(e.time_s, &e.state);
+    let bound = el.eccentricity < 1.0;
+    let lowest = flight
+        .tracker
+        .revolution_min_altitude
+        .and_then(|p| peak(&p).map(|v| (-v).max(0.0)));
+    Insertion {
+        time_s: e.time_s,
+        altitude_m: e.altitude_m,
+        in_orbit: if bound && el.perigee_radius_m() > crate::earth::POLAR_RADIUS_M {
+            lowest.map(|h| h >= flight.orbit_floor_m)
+        } else {
+            Some(false)
+        },
+        lowest_altitude_m: lowest,
+        orbit: orbit_summary(&el, mu),
+        orbit_of_date: orbit_summary(&model.elements_of_date(e.time_s, &e.state), mu),
+    }
+}
+
 /// Build the summary of a flight.
 pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
-    let perigee_floor_m = flight.perigee_floor_m;
     let y = &flight.final_state;
     let model = &flight.model;
     let eci = model.j2000(flight.final_time_s, y);
@@ -194,15 +268,7 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
         descent_max_deceleration_g: peak(&tr.descent_max_deceleration),
         coast_min_altitude_m: at(flight, "coast_end")
             .and_then(|_| peak(&tr.min_altitude).map(|v| -v)),
-        insertion: at(flight, "insertion").map(|e| {
-            let el = model.elements(e.time_s, &e.state);
-            Insertion {
-                time_s: e.time_s,
-                altitude_m: e.altitude_m,
-                in_orbit: el.eccentricity < 1.0 && el.perigee_altitude_m() >= perigee_floor_m,
-                orbit: orbit_summary(&el, mu),
-            }
-        }),
+        insertion: at(flight, "insertion").map(|e| insertion(flight, e)),
         initial_mass_kg: flight
             .events
             .first()

@@ -1,0 +1,586 @@
+//! One flight in progress: its initialisation, the actions of the sequence, the integration of a
+//! phase up to the next action, the events that end a phase, and the stops.
+
+use super::model::{Config, Model};
+use super::record::{self, Peak, Tracker};
+use super::sequence::{Action, Armed, Sequencer};
+use super::{EventRecord, FlightStatus, FlyOptions};
+use crate::dynamics::frames;
+use crate::dynamics::spherical::{self, SphericalState};
+use crate::integrate::{self, Direction, Event, IntegrationError, Settings, Stats};
+use crate::problem::{Condition, ConditionOp, ConditionQuantity, Method, Problem, StopAt};
+use crate::vehicle::Pointing;
+use nalgebra::{SVector, Vector3};
+
+/// A zero-length rail (a pad) releases the vehicle once it has moved this far, m.
+const PAD_RELEASE_M: f64 = 1e-6;
+
+/// The state events a phase can end on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StateEvent {
+    /// The path length reaches the rail's length.
+    RailExit,
+    /// The climb rate falls through zero.
+    Apogee,
+    /// The altitude falls through zero.
+    Impact,
+    /// The conditions of armed action `i` come to hold.
+    Condition(usize),
+}
+
+/// What a finished run hands back.
+pub struct Parts {
+    pub cfg: Config,
+    pub t: f64,
+    pub y: SphericalState,
+    pub events: Vec<EventRecord>,
+    pub tracker: Tracker,
+    pub stats: Stats,
+    pub message: Option<String>,
+}
+
+/// A flight in progress.
+pub struct Run<'m> {
+    model: &'m Model,
+    problem: &'m Problem,
+    cfg: Config,
+    t: f64,
+    y: SphericalState,
+    events: Vec<EventRecord>,
+    seq: Sequencer,
+    burnt_out: Vec<bool>,
+    captured: Vec<bool>,
+    kick_rad: Option<f64>,
+    kick_due: bool,
+    apogee_seen: bool,
+    coasting: bool,
+    coast_allowed: bool,
+    track_min_after_apogee: bool,
+    t_max: f64,
+    tracker: Tracker,
+    stats: Stats,
+    settings: Settings<8>,
+    last_step: f64,
+    message: Option<String>,
+}
+
+impl<'m> Run<'m> {
+    /// Everything at lift-off (or the start): tolerances, the waiting actions, the first event.
+    pub fn start(
+        model: &'m Model,
+        problem: &'m Problem,
+        options: &FlyOptions,
+        cfg: Config,
+        y0: SphericalState,
+    ) -> Self {
+        let ig = &problem.integrator;
+        let rtol = ig.rtol * options.tolerance_factor;
+        // Absolute floors per component: r, delta, l, v, phi, A, m, s.
+        let floors = SVector::<f64, 8>::from([1.0e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1.0e3]);
+        let mut offset = SVector::<f64, 8>::zeros();
+        offset[spherical::R] = crate::earth::EQUATORIAL_RADIUS_M;
+        let settings = Settings {
+            rtol,
+            atol: floors * rtol,
+            offset,
+            step_s: match ig.method {
+                Method::Rk4 => ig.step_s * options.tolerance_factor.sqrt().sqrt(),
+                Method::Dopri5 => 0.0,
+            },
+            max_step_s: ig.max_step_s,
+            min_step_s: 1e-10,
+            max_steps: ig.max_steps,
+        };
+        let mut tracker = Tracker {
+            record: options.record,
+            interval_s: ig.output_interval_s,
+            ..Default::default()
+        };
+        if options.record {
+            // Rows for the whole flight up front, so the step loop does not allocate (more only
+            // if the events outnumber this margin).
+            let rows = (problem.stop.max_time_s / ig.output_interval_s).min(2e6) as usize;
+            tracker.samples.reserve(rows + 64);
+        }
+        let v = &model.vehicle;
+        let mut run = Run {
+            model,
+            problem,
+            cfg,
+            t: 0.0,
+            y: y0,
+            events: Vec::new(),
+            seq: Sequencer::default(),
+            burnt_out: vec![false; v.engines.len()],
+            captured: vec![false; v.stages.len()],
+            kick_rad: problem
+                .sequence
+                .pitch_over
+                .as_ref()
+                .map(|p| p.kick_deg.to_radians()),
+            kick_due: false,
+            apogee_seen: false,
+            coasting: false,
+            coast_allowed: options.coast,
+            track_min_after_apogee: options.track_min_altitude,
+            t_max: problem.stop.max_time_s,
+            tracker,
+            stats: Stats::default(),
+            settings,
+            last_step: 0.0,
+            message: None,
+        };
+        run.wait_for_triggers();
+        let launcher = model
+            .horizon_inertial(0.0, y0[spherical::LAT], y0[spherical::LON])
+            .from_local(&frames::direction_enu(
+                y0[spherical::FPA],
+                y0[spherical::HEADING],
+            ));
+        run.enter_stage(launcher);
+        let launched = problem.launch.is_some();
+        run.record(if launched { "liftoff" } else { "start" });
+        if !launched {
+            // Triggers on lift-off count from the start of a given-state flight.
+            run.seq.fired("liftoff", 0.0);
+        }
+        run
+    }
+
+    fn wait_for_triggers(&mut self) {
+        let model = self.model;
+        let v = &model.vehicle;
+        for (i, e) in v.engines.iter().enumerate() {
+            self.seq.wait(&e.ignition, Action::Ignite(i));
+        }
+        for (i, s) in v.stages.iter().enumerate() {
+            self.seq.wait(&s.separation, Action::Separate(i));
+            if let Pointing::Inertial {
+                capture: Some(c), ..
+            } = &s.pointing
+            {
+                self.seq.wait(c, Action::Capture(i));
+            }
+        }
+        for (i, j) in v.jettisons.iter().enumerate() {
+            self.seq.wait(&j.at, Action::Jettison(i));
+        }
+        if let Some(p) = &self.problem.sequence.pitch_over {
+            self.seq.schedule(p.time_s, Action::PitchOver);
+        }
+    }
+
+    /// Record event `name` now and schedule what waits for it.
+    fn record(&mut self, name: &str) {
+        let y = self.y;
+        self.tracker.push_sample(self.model, &self.cfg, self.t, &y);
+        self.seq.fired(name, self.t);
+        self.events.push(EventRecord {
+            altitude_m: self.model.altitude_m(&y),
+            downrange_m: self.model.downrange_m(&y),
+            name: name.to_string(),
+            time_s: self.t,
+            state: y,
+        });
+    }
+
+    /// The lowest stage has just changed (or the flight starts): its drag and its held axis;
+    /// `inherited` is the stack's body axis before the change (inertial axes).
+    fn enter_stage(&mut self, inherited: Vector3<f64>) {
+        let s = self.cfg.lowest;
+        self.cfg.aero = self.model.vehicle.aero_of(s);
+        self.cfg.axis = match self.model.vehicle.stages.get(s).map(|st| &st.pointing) {
+            Some(Pointing::Inherit) => Some(inherited),
+            Some(Pointing::Inertial { attitude, capture }) => {
+                if capture.is_none() || self.captured[s] {
+                    Some(self.model.attitude_inertial(attitude, self.t, &self.y))
+                } else {
+                    Some(inherited)
+                }
+            }
+            _ => None,
+        };
+    }
+
+    fn apply_kick(&mut self) {
+        if let Some(kick) = self.kick_rad.take() {
+            self.y[spherical::FPA] -= kick;
+            self.record("pitch_over");
+        }
+    }
+
+    /// Do every action due now; a status if the sequence cannot be flown.
+    pub fn act_on_due(&mut self) -> Option<FlightStatus> {
+        while let Some((action, when)) = self.seq.pop_due(self.t) {
+            if !when.is_empty() && !self.conditions_hold(&when) {
+                self.seq.armed.push(Armed { action, when });
+                continue;
+            }
+            if let Err(m) = self.act(action) {
+                self.message = Some(m);
+                return Some(FlightStatus::InvalidSequence);
+            }
+        }
+        None
+    }
+
+    fn conditions_hold(&self, when: &[Condition]) -> bool {
+        when.iter()
+            .all(|c| condition_margin(self.model, c, &self.y) >= 0.0)
+    }
+
+    /// Do one action; an error message if the sequence cannot be flown.
+    fn act(&mut self, action: Action) -> Result<(), String> {
+        let model = self.model;
+        let v = &model.vehicle;
+        match action {
+            Action::Ignite(e) => self.ignite(e),
+            Action::Burnout(e) => {
+                if self.cfg.ignited_at[e].take().is_some() {
+                    self.burnt_out[e] = true;
+                    self.record(&format!("{}_burnout", v.engines[e].engine.name));
+                    let s = v.engines[e].stage;
+                    if v.stages[s].engines.iter().all(|&i| self.burnt_out[i]) {
+                        self.record(&format!("{}_burnout", v.stages[s].name));
+                    }
+                }
+            }
+            Action::Separate(s) => self.separate(s)?,
+            Action::Jettison(j) => {
+                let jet = &v.jettisons[j];
+                self.y[spherical::MASS] -= jet.mass_kg;
+                self.cfg.aero = jet.aero.apply(self.cfg.aero);
+                self.record(&format!("{}_jettison", jet.name));
+            }
+            Action::PitchOver => {
+                if self.cfg.on_rail {
+                    self.kick_due = true;
+                } else {
+                    self.apply_kick();
+                }
+            }
+            Action::Capture(s) => {
+                self.captured[s] = true;
+                if let (true, Pointing::Inertial { attitude, .. }) =
+                    (s == self.cfg.lowest, &v.stages[s].pointing)
+                {
+                    self.cfg.axis = Some(self.model.attitude_inertial(attitude, self.t, &self.y));
+                    self.record(&format!("{}_attitude", v.stages[s].name));
+                }
+            }
+            Action::Breakpoint => {}
+            Action::RevolutionEnd => {
+                self.tracker.revolution_min_altitude = Some(self.tracker.min_altitude);
+            }
+        }
+        Ok(())
+    }
+
+    fn ignite(&mut self, e: usize) {
+        let model = self.model;
+        let v = &model.vehicle;
+        let stage = v.engines[e].stage;
+        if stage >= self.cfg.lowest && self.cfg.ignited_at[e].is_none() && !self.burnt_out[e] {
+            self.cfg.ignited_at[e] = Some(self.t);
+            let curve = &v.engines[e].engine.curve;
+            self.seq
+                .schedule(self.t + curve.burn_time_s(), Action::Burnout(e));
+            for &b in curve.breakpoints_s() {
+                self.seq.schedule(self.t + b, Action::Breakpoint);
+            }
+            self.record(&format!("{}_ignition", v.engines[e].engine.name));
+        }
+    }
+
+    fn separate(&mut self, s: usize) -> Result<(), String> {
+        let model = self.model;
+        let v = &model.vehicle;
+        if s != self.cfg.lowest {
+            return Err(if s < self.cfg.lowest {
+                format!("stage {} separates twice", v.stages[s].name)
+            } else {
+                format!(
+                    "stage {} separates while stage {} below it is still attached",
+                    v.stages[s].name, v.stages[self.cfg.lowest].name
+                )
+            });
+        }
+        let mut dropped = v.stages[s].dry_mass_kg;
+        for &e in &v.stages[s].engines {
+            let eng = &v.engines[e].engine;
+            let used = match self.cfg.ignited_at[e] {
+                Some(t_ign) => eng.propellant_used_kg(self.t - t_ign),
+                None if self.burnt_out[e] => eng.propellant_kg,
+                None => 0.0,
+            };
+            dropped += eng.propellant_kg - used;
+            self.cfg.ignited_at[e] = None;
+        }
+        let inherited = self.model.axis_inertial(&self.cfg, self.t, &self.y);
+        self.y[spherical::MASS] -= dropped;
+        self.cfg.lowest += 1;
+        self.enter_stage(inherited);
+        self.record(&format!("{}_separation", v.stages[s].name));
+        if s + 1 < v.stages.len()
+            && self.captured[s + 1]
+            && matches!(
+                v.stages[s + 1].pointing,
+                Pointing::Inertial {
+                    capture: Some(_),
+                    ..
+                }
+            )
+        {
+            self.record(&format!("{}_attitude", v.stages[s + 1].name));
+        }
+        Ok(())
+    }
+
+    /// The stops that do not need an integration: insertion, no lift-off, the time limit.
+    pub fn check_stop(&mut self) -> Option<FlightStatus> {
+        let burning = self.cfg.ignited_at.iter().any(Option::is_some);
+        let pending = self.seq.ignition_pending();
+        let stop = self.problem.stop.at;
+        if stop == StopAt::Burnout
+            && !self.coasting
+            && !self.model.vehicle.engines.is_empty()
+            && !burning
+            && !pending
+            && self.seq.next_time().is_none_or(|t| t > self.t)
+        {
+            if let Some(status) = self.insert() {
+                return Some(status);
+            }
+        }
+        if self.cfg.on_rail && !burning && !pending && self.y[spherical::SPEED] <= 0.0 {
+            self.message = Some("no engine burning on the rail: the vehicle never moves".into());
+            return Some(FlightStatus::NoLiftoff);
+        }
+        if self.t >= self.t_max {
+            return Some(if stop == StopAt::Time {
+                FlightStatus::Completed
+            } else if self.coasting {
+                self.record("coast_end");
+                FlightStatus::Burnout
+            } else {
+                FlightStatus::MaxTime
+            });
+        }
+        None
+    }
+
+    /// The last burnout: record the insertion, then coast (a bound orbit, when asked) or stop.
+    fn insert(&mut self) -> Option<FlightStatus> {
+        self.record("insertion");
+        self.seq.drop_breakpoints();
+        if self.apogee_seen {
+            self.tracker.descending = true;
+        }
+        let el = self.model.elements(self.t, &self.y);
+        let orbits = self.problem.stop.coast_orbits();
+        // An orbit whose perigee is below the ground comes down within the revolution: not coasted.
+        let clears_ground = el.perigee_radius_m() > crate::earth::POLAR_RADIUS_M;
+        if !(self.coast_allowed && orbits > 0.0 && el.eccentricity < 1.0 && clears_ground) {
+            return Some(FlightStatus::Burnout);
+        }
+        self.coasting = true;
+        let period = el.period_s(self.model.env.gravity.mu_m3_s2);
+        // The coast is not cut short by `stop.max_time_s`, which limits the ascent.
+        self.t_max = self.t + orbits * period;
+        if orbits >= 1.0 {
+            self.seq.schedule(self.t + period, Action::RevolutionEnd);
+        }
+        self.tracker.track_min_altitude = true;
+        self.tracker.min_altitude = Peak::default();
+        None
+    }
+
+    /// The state events watched in the current phase.
+    fn watched(&self) -> Vec<StateEvent> {
+        let mut kinds = Vec::with_capacity(3 + self.seq.armed.len());
+        if self.cfg.on_rail {
+            kinds.push(StateEvent::RailExit);
+        }
+        if !self.apogee_seen {
+            kinds.push(StateEvent::Apogee);
+        }
+        if !self.cfg.on_rail {
+            kinds.push(StateEvent::Impact);
+        }
+        kinds.extend((0..self.seq.armed.len()).map(StateEvent::Condition));
+        kinds
+    }
+
+    /// Integrate the current phase to the next scheduled action or the first state event.
+    pub fn integrate_phase(&mut self) -> Result<Option<StateEvent>, FlightStatus> {
+        let model = self.model;
+        let t_next = self
+            .seq
+            .next_time()
+            .map_or(self.t_max, |t| t.min(self.t_max));
+        let rail_end = model.rail_length_m.max(PAD_RELEASE_M);
+        let rail = |_t: f64, y: &SphericalState| y[spherical::PATH] - rail_end;
+        let apogee = |_t: f64, y: &SphericalState| model.climb_rate_m_s(y);
+        let impact = |_t: f64, y: &SphericalState| model.altitude_m(y);
+        let armed: Vec<Vec<Condition>> = self.seq.armed.iter().map(|a| a.when.clone()).collect();
+        let conditions: Vec<_> = armed
+            .iter()
+            .map(|when| {
+                move |_t: f64, y: &SphericalState| {
+                    when.iter()
+                        .map(|c| condition_margin(model, c, y))
+                        .fold(f64::INFINITY, f64::min)
+                }
+            })
+            .collect();
+        let kinds = self.watched();
+        let events: Vec<Event<'_, 8>> = kinds
+            .iter()
+            .map(|k| match k {
+                StateEvent::RailExit => Event {
+                    g: &rail as &dyn Fn(f64, &SphericalState) -> f64,
+                    direction: Direction::Rising,
+                },
+                StateEvent::Apogee => Event {
+                    g: &apogee,
+                    direction: Direction::Falling,
+                },
+                StateEvent::Impact => Event {
+                    g: &impact,
+                    direction: Direction::Falling,
+                },
+                StateEvent::Condition(i) => Event {
+                    g: &conditions[*i],
+                    direction: Direction::Rising,
+                },
+            })
+            .collect();
+        let cfg = self.cfg.clone();
+        let rhs = |t: f64, y: &SphericalState| model.spherical_rhs(&cfg, t, y).0;
+        let ig = &self.problem.integrator;
+        if ig.method == Method::Dopri5 {
+            self.settings.step_s = self.last_step;
+        }
+        self.settings.max_steps = ig
+            .max_steps
+            .saturating_sub((self.stats.steps + self.stats.rejected_steps) as usize);
+        let mut observer = record::SegmentObserver {
+            tracker: &mut self.tracker,
+            model,
+            cfg: &cfg,
+            last: None,
+        };
+        let (t, y, stats, settings) = (self.t, self.y, &mut self.stats, &self.settings);
+        let outcome = match ig.method {
+            Method::Dopri5 => {
+                integrate::dopri5(&rhs, t, y, t_next, &events, settings, &mut observer, stats)
+            }
+            Method::Rk4 => {
+                integrate::rk4(&rhs, t, y, t_next, &events, settings, &mut observer, stats)
+            }
+        };
+        let outcome = outcome.map_err(|e| {
+            self.message = Some(e.to_string());
+            match e {
+                IntegrationError::MaxSteps { .. } => FlightStatus::MaxSteps,
+                IntegrationError::StepSizeUnderflow { .. } => FlightStatus::StepSizeUnderflow,
+                _ => FlightStatus::NonFiniteState,
+            }
+        })?;
+        self.t = outcome.t;
+        self.y = outcome.y;
+        self.last_step = outcome.last_step_s;
+        Ok(outcome.event.map(|i| kinds[i]))
+    }
+
+    /// A state event ended the phase: act on it; a status if the flight stops here.
+    pub fn on_event(&mut self, event: StateEvent) -> Option<FlightStatus> {
+        match event {
+            StateEvent::RailExit => {
+                self.cfg.on_rail = false;
+                self.record("rail_exit");
+                if self.kick_due {
+                    self.apply_kick();
+                }
+                None
+            }
+            StateEvent::Apogee => {
+                self.apogee_seen = true;
+                if self.track_min_after_apogee {
+                    self.tracker.track_min_altitude = true;
+                }
+                // The ascent ends at the first apogee unless engines are still to burn.
+                let burning = self.cfg.ignited_at.iter().any(Option::is_some);
+                if !burning && !self.seq.ignition_pending() {
+                    self.tracker.descending = true;
+                }
+                self.record("apogee");
+                (self.problem.stop.at == StopAt::Apogee).then_some(FlightStatus::Apogee)
+            }
+            StateEvent::Impact => {
+                self.record("impact");
+                if self.coasting && self.tracker.revolution_min_altitude.is_none() {
+                    // Down within the first revolution: the lowest altitude of it is the ground.
+                    self.tracker.revolution_min_altitude = Some(self.tracker.min_altitude);
+                }
+                Some(match self.problem.stop.at {
+                    StopAt::Impact => FlightStatus::Impact,
+                    // Insertion was reached; the coast after it ended on the ground.
+                    StopAt::Burnout if self.coasting => FlightStatus::Burnout,
+                    _ => FlightStatus::PrematureImpact,
+                })
+            }
+            StateEvent::Condition(i) => {
+                let armed = self.seq.armed.remove(i);
+                if let Err(m) = self.act(armed.action) {
+                    self.message = Some(m);
+                    return Some(FlightStatus::InvalidSequence);
+                }
+                None
+            }
+        }
+    }
+
+    /// The run's pieces, with a last sample at the final state.
+    pub fn finish(mut self) -> Parts {
+        if self.events.last().is_none_or(|e| e.time_s < self.t) {
+            self.tracker
+                .push_sample(self.model, &self.cfg, self.t, &self.y);
+        }
+        Parts {
+            cfg: self.cfg,
+            t: self.t,
+            y: self.y,
+            events: self.events,
+            tracker: self.tracker,
+            stats: self.stats,
+            message: self.message,
+        }
+    }
+}
+
+/// How far condition `c` is from holding at state `y` (>= 0: it holds), in its quantity's unit.
+pub fn condition_margin(model: &Model, c: &Condition, y: &SphericalState) -> f64 {
+    let altitude = model.altitude_m(y);
+    let v = y[spherical::SPEED];
+    let q = match c.quantity {
+        ConditionQuantity::AltitudeM => altitude,
+        ConditionQuantity::SpeedMS => v,
+        ConditionQuantity::FlightPathAngleDeg => y[spherical::FPA].to_degrees(),
+        ConditionQuantity::DynamicPressurePa => {
+            crate::aero::dynamic_pressure_pa(model.env.atmosphere_at(altitude).density_kg_m3, v)
+        }
+        ConditionQuantity::Mach => {
+            let a = model.env.atmosphere_at(altitude).speed_of_sound_m_s;
+            if a > 0.0 {
+                v / a
+            } else {
+                0.0
+            }
+        }
+    };
+    match c.op {
+        ConditionOp::AtLeast => q - c.value,
+        ConditionOp::AtMost => c.value - q,
+    }
+}
