@@ -54,6 +54,24 @@ impl EarthShape {
         }
     }
 
+    /// As [`EarthShape::radius_m`], from the latitude's cosine and sine (already at hand in the
+    /// equations of motion), m.
+    #[inline]
+    pub fn radius_from_cos_m(self, cos_delta: f64, sin_delta: f64) -> f64 {
+        match self {
+            EarthShape::Wgs84 => {
+                EQUATORIAL_RADIUS_M
+                    * ((1.0 - ECCENTRICITY_SQUARED)
+                        / (1.0 - ECCENTRICITY_SQUARED * cos_delta * cos_delta))
+                        .sqrt()
+            }
+            EarthShape::SeedApproximation => {
+                EQUATORIAL_RADIUS_M * (1.0 - FLATTENING * sin_delta * sin_delta)
+            }
+            EarthShape::Sphere => EQUATORIAL_RADIUS_M,
+        }
+    }
+
     /// dR/d(delta), m/rad: needed for the rate of change of altitude (apogee detection).
     #[inline]
     pub fn radius_slope_m_per_rad(self, delta_rad: f64) -> f64 {
@@ -62,7 +80,7 @@ impl EarthShape {
                 let (s, c) = delta_rad.sin_cos();
                 let denom = 1.0 - ECCENTRICITY_SQUARED * c * c;
                 // d/dδ of a sqrt((1-e²)/D) with D = 1 - e² cos² δ, dD/dδ = 2 e² s c.
-                -0.5 * self.radius_m(delta_rad) * (2.0 * ECCENTRICITY_SQUARED * s * c) / denom
+                -0.5 * self.radius_from_cos_m(c, s) * (2.0 * ECCENTRICITY_SQUARED * s * c) / denom
             }
             EarthShape::SeedApproximation => {
                 -EQUATORIAL_RADIUS_M * FLATTENING * (2.0 * delta_rad).sin()

@@ -1,7 +1,7 @@
 //! The vehicle ready to fly: stages bottom to top, their engines, aerodynamic tables and thrust
 //! pointing, built from the problem file's [`crate::problem::Vehicle`].
 
-use crate::aero::CdTable;
+use crate::aero::CdCurve;
 use crate::earth::STANDARD_GRAVITY_M_S2;
 use crate::problem::{self, AttitudeFrame, Rating, ThrustMode, Trigger};
 use crate::propulsion::{table_to_vacuum, Engine, ThrustCurve, SEA_LEVEL_PRESSURE_PA};
@@ -157,7 +157,7 @@ pub struct Vehicle {
     /// Every engine of every stage.
     pub engines: Vec<MountedEngine>,
     /// Cd tables by index.
-    pub cd_tables: Vec<CdTable>,
+    pub cd_tables: Vec<CdCurve>,
     /// Drag of the payload alone.
     pub payload_aero: Aero,
     /// Factor on Cd.
@@ -241,7 +241,7 @@ impl Vehicle {
         Ok(Vehicle {
             stages,
             engines,
-            cd_tables: spec.cd_tables.values().cloned().collect(),
+            cd_tables: spec.cd_tables.values().map(CdCurve::new).collect(),
             payload_aero: Aero {
                 cd_power_on: payload_table,
                 cd_power_off: payload_table,

@@ -20,6 +20,7 @@ fn settings<const N: usize>(rtol: f64, atol: SVector<f64, N>) -> Settings<N> {
         rtol,
         atol,
         offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0),
         step_s: 0.0,
         max_step_s: 60.0,
         min_step_s: 1e-12,

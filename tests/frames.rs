@@ -110,6 +110,7 @@ fn two_body(y0: CartesianState, t: f64) -> CartesianState {
         rtol,
         atol: SVector::<f64, 7>::from([1e-3, 1e-3, 1e-3, 1e-6, 1e-6, 1e-6, 1e-6]) * rtol,
         offset: SVector::zeros(),
+        relative: SVector::repeat(1.0),
         step_s: 0.0,
         max_step_s: 60.0,
         min_step_s: 1e-9,

@@ -17,6 +17,7 @@ fn fixed(h: f64) -> Settings<2> {
         rtol: 1e6,
         atol: V2::repeat(1e6),
         offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0),
         step_s: h,
         max_step_s: h,
         min_step_s: 1e-12,
@@ -78,6 +79,7 @@ fn adaptive_error_follows_the_tolerance() {
             rtol,
             atol: V2::repeat(rtol),
             offset: nalgebra::SVector::zeros(),
+            relative: nalgebra::SVector::repeat(1.0),
             step_s: 0.0,
             max_step_s: 10.0,
             min_step_s: 1e-12,
@@ -116,6 +118,7 @@ fn constant_thrust_vertical_burn_matches_its_closed_form() {
             rtol: 1e-12,
             atol: V3::repeat(1e-10),
             offset: nalgebra::SVector::zeros(),
+            relative: nalgebra::SVector::repeat(1.0),
             step_s: 0.01,
             max_step_s: 5.0,
             min_step_s: 1e-12,
@@ -172,6 +175,7 @@ fn events_are_located_to_1e_9_s_and_respect_direction() {
         rtol: 1e-12,
         atol: SVector::<f64, 1>::repeat(1e-12),
         offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0),
         step_s: 0.0,
         max_step_s: 0.5,
         min_step_s: 1e-12,
@@ -238,6 +242,7 @@ fn a_zero_at_the_start_does_not_fire() {
         rtol: 1e-10,
         atol: V2::repeat(1e-10),
         offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0),
         step_s: 0.0,
         max_step_s: 1.0,
         min_step_s: 1e-12,
@@ -271,6 +276,7 @@ fn failures_are_values() {
         rtol: 1e-8,
         atol: SVector::<f64, 1>::repeat(1e-8),
         offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0),
         step_s: 0.0,
         max_step_s: 1.0,
         min_step_s: 1e-9,
@@ -335,7 +341,8 @@ proptest! {
     #[test]
     fn dense_output_matches_the_steps(rtol_exp in 6.0..11.0f64, t_end in 1.0..30.0f64) {
         let rtol = 10f64.powf(-rtol_exp);
-        let s = Settings { rtol, atol: V2::repeat(rtol), offset: nalgebra::SVector::zeros(), step_s: 0.0, max_step_s: 5.0, min_step_s: 1e-12, max_steps: 1_000_000 };
+        let s = Settings { rtol, atol: V2::repeat(rtol), offset: nalgebra::SVector::zeros(),
+        relative: nalgebra::SVector::repeat(1.0), step_s: 0.0, max_step_s: 5.0, min_step_s: 1e-12, max_steps: 1_000_000 };
         let mut obs = NodeCheck { last_end: None, worst_node: 0.0, worst_interior: 0.0 };
         let mut st = Stats::default();
         let o = integrate::dopri5(&oscillator, 0.0, V2::new(1.0, 0.0), t_end, &[], &s, &mut obs, &mut st).expect("ok");

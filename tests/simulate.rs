@@ -14,6 +14,15 @@ fn aerobee(overrides: &[(&str, f64)]) -> problem::Problem {
         .0
 }
 
+/// The Aerobee with the seed's linear Cd tables, as the independent reference runs interpolate them.
+fn aerobee_linear(overrides: &[(&str, f64)]) -> problem::Problem {
+    let mut p = aerobee(overrides);
+    for t in p.vehicle.cd_tables.values_mut() {
+        t.interpolation = ascent::aero::Interpolation::Linear;
+    }
+    p
+}
+
 fn apogee(p: &problem::Problem) -> (f64, f64) {
     let f = flight::fly_with(
         p,
@@ -47,7 +56,10 @@ fn rk4_at_a_small_step_agrees_with_dormand_prince() {
     assert!(((t_rk - t_dp) / t_dp).abs() < 1e-3, "{t_rk} vs {t_dp}");
 }
 
-/// shared/data/aerobee150a_reference_runs.md: an independent implementation of the same models.
+/// shared/data/aerobee150a_reference_runs.md: an independent implementation of the same models,
+/// with linear Cd tables as it has them. Tolerances: about twice what ascent achieves, which is
+/// the references' rounding for the apogee (3 decimals of a km) and about three times it for the
+/// times (2 decimals of a second).
 #[test]
 fn aerobee_matches_the_independent_reference_runs() {
     // Sea-level thrust only: elevation, apogee km, time s, impact s, range km, max Mach, max q kPa.
@@ -58,7 +70,7 @@ fn aerobee_matches_the_independent_reference_runs() {
         (70.0, 108.161, 182.62, 341.21, 367.64, 5.768, 97.62),
     ];
     for (e, h, t, t_imp, range, mach, q) in sea_level {
-        let p = aerobee(&[
+        let p = aerobee_linear(&[
             ("launch.elevation_deg", e),
             ("vehicle.stages.1.engines.0.nozzle_exit_area_m2", 0.0),
         ]);
@@ -73,29 +85,30 @@ fn aerobee_matches_the_independent_reference_runs() {
         let a = f.event("apogee").expect("apogee");
         let i = f.event("impact").expect("impact");
         let close = |x: f64, y: f64, tol: f64| ((x - y) / y).abs() < tol;
+
         assert!(
-            close(a.altitude_m / 1e3, h, 2e-4),
+            close(a.altitude_m / 1e3, h, 1e-5),
             "{e}: apogee {} vs {h}",
             a.altitude_m / 1e3
         );
-        assert!(close(a.time_s, t, 2e-4), "{e}: time {} vs {t}", a.time_s);
+        assert!(close(a.time_s, t, 1.5e-4), "{e}: time {} vs {t}", a.time_s);
         assert!(
-            close(i.time_s, t_imp, 5e-4),
+            close(i.time_s, t_imp, 3e-5),
             "{e}: impact {} vs {t_imp}",
             i.time_s
         );
         assert!(
-            close(i.downrange_m / 1e3, range, 5e-3),
+            close(i.downrange_m / 1e3, range, 2e-4),
             "{e}: range {} vs {range}",
             i.downrange_m / 1e3
         );
         assert!(
-            close(f.tracker.max_mach.value, mach, 1e-3),
+            close(f.tracker.max_mach.value, mach, 1.5e-4),
             "{e}: Mach {}",
             f.tracker.max_mach.value
         );
         assert!(
-            close(f.tracker.max_q.value / 1e3, q, 2e-3),
+            close(f.tracker.max_q.value / 1e3, q, 1e-4),
             "{e}: q {}",
             f.tracker.max_q.value
         );
@@ -106,9 +119,9 @@ fn aerobee_matches_the_independent_reference_runs() {
         (81.0, 226.206, 254.26),
         (85.0, 243.797, 262.43),
     ] {
-        let (ha, ta) = apogee(&aerobee(&[("launch.elevation_deg", e)]));
-        assert!(((ha / 1e3 - h) / h).abs() < 2e-4, "{e}: {ha} vs {h}");
-        assert!(((ta - t) / t).abs() < 2e-4, "{e}: {ta} vs {t}");
+        let (ha, ta) = apogee(&aerobee_linear(&[("launch.elevation_deg", e)]));
+        assert!(((ha / 1e3 - h) / h).abs() < 5e-6, "{e}: {ha} vs {h}");
+        assert!(((ta - t) / t).abs() < 1.5e-4, "{e}: {ta} vs {t}");
     }
 }
 
@@ -461,4 +474,51 @@ fn thrust_angles_from_the_velocity_steer_as_they_should() {
     assert!(phi_up > phi_v + 1e-3, "{phi_up} vs {phi_v}");
     let (_, _, a_right) = fly(0.0, 3.0, problem::ThrustMode::Relative);
     assert!(a_right > a_v + 1e-3, "{a_right} vs {a_v}");
+}
+
+#[test]
+fn a_smooth_flight_takes_few_steps_and_rejects_few() {
+    // Cd interpolated C1 (PCHIP), every atmosphere corner and strong Cd corner a step end: at rtol
+    // 1e-8 the Aerobee needs at most 850 evaluations and rejects at most 10 % of its steps (845
+    // and 11 of 124 measured).
+    let mut p = aerobee(&[]);
+    p.integrator.rtol = 1e-8;
+    let f = flight::fly_with(
+        &p,
+        &FlyOptions {
+            record: false,
+            ..Default::default()
+        },
+    )
+    .expect("flies");
+    let s = f.stats;
+    assert!(s.rhs_evaluations <= 850, "{s:?}");
+    assert!(10 * s.rejected_steps <= s.steps, "{s:?}");
+}
+
+#[test]
+fn finite_differences_of_a_smooth_flight_are_smooth() {
+    // Elevation stepped by 1e-4 deg twenty times around 81 deg: every apogee difference within
+    // 6 % (rtol 1e-8; 3.4 % measured) and 0.6 % (rtol 1e-9; 0.30 % measured) of the true 0.5564 m
+    // (from rtol 1e-13). With linear Cd tables and no corner events the spread at rtol 1e-8 was
+    // -120 % to +67 %.
+    let apogee_at = |e: f64, rtol: f64| {
+        let mut p = aerobee(&[("launch.elevation_deg", e)]);
+        p.integrator.rtol = rtol;
+        apogee(&p).0
+    };
+    let truth = apogee_at(81.0 + 1e-4, 1e-13) - apogee_at(81.0, 1e-13);
+    assert!((truth - 0.5564).abs() < 1e-3, "{truth}");
+    for (rtol, spread) in [(1e-8, 6e-2), (1e-9, 6e-3)] {
+        let a: Vec<f64> = (0..=20)
+            .map(|k| apogee_at(81.0 + k as f64 * 1e-4, rtol))
+            .collect();
+        for w in a.windows(2) {
+            let d = w[1] - w[0];
+            assert!(
+                ((d - truth) / truth).abs() < spread,
+                "rtol {rtol}: {d} m against {truth} m"
+            );
+        }
+    }
 }

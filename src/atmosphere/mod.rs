@@ -41,10 +41,51 @@ pub struct AtmosphereState {
     pub viscosity_pa_s: f64,
 }
 
+/// What the equations of motion need of the air: the thrust's back pressure, the density and the
+/// speed of sound (a cheaper subset of [`AtmosphereState`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Air {
+    /// Static pressure, Pa.
+    pub pressure_pa: f64,
+    /// Density, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Speed of sound, m/s.
+    pub speed_of_sound_m_s: f64,
+}
+
 /// A model of the air as a function of geometric altitude.
 pub trait Atmosphere {
     /// The air at geometric altitude `altitude_m` above the ellipsoid.
     fn at(&self, altitude_m: f64) -> AtmosphereState;
+
+    /// The layer (a model's own index) that holds `altitude_m`.
+    fn layer(&self, altitude_m: f64) -> usize {
+        let _ = altitude_m;
+        0
+    }
+
+    /// The air at `altitude_m` by the formulas of `layer`, continued beyond that layer's
+    /// bounds: smooth in `altitude_m` across a layer boundary. The flight evaluates a phase with
+    /// the layer of its start and ends the phase where the altitude crosses a boundary
+    /// ([`AtmosphereModel::kinks_m`]), so that no step straddles a corner (the "discontinuity
+    /// locking" of switching functions, Hairer, Norsett & Wanner I §II.6).
+    fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
+        let _ = layer;
+        self.at(altitude_m)
+    }
+
+    /// The [`Air`] at `altitude_m`, in `layer` when one is given (as [`Atmosphere::at_layer`]).
+    fn air(&self, altitude_m: f64, layer: Option<usize>) -> Air {
+        let s = match layer {
+            Some(l) => self.at_layer(altitude_m, l),
+            None => self.at(altitude_m),
+        };
+        Air {
+            pressure_pa: s.pressure_pa,
+            density_kg_m3: s.density_kg_m3,
+            speed_of_sound_m_s: s.speed_of_sound_m_s,
+        }
+    }
 }
 
 /// The atmosphere a problem file can name.
@@ -72,7 +113,34 @@ pub enum AtmosphereModel {
     Vacuum,
 }
 
+/// Below this altitude the corners of a model's temperature profile are events of the flight (a
+/// step ends on them, and each phase is evaluated with one layer's formulas); above it the air is
+/// too thin for them to matter (drag there is below 1e-4 of gravity for the vehicles flown) and
+/// each altitude is evaluated in its own layer, m.
+pub const KINK_CEILING_M: f64 = 100_000.0;
+
 impl AtmosphereModel {
+    /// The geometric altitudes below [`KINK_CEILING_M`] where the temperature profile has a corner
+    /// (the lapse rate changes): there density and speed of sound have a corner too, so the
+    /// equations of motion are not differentiable, and the flight ends integration steps on them.
+    /// The ceiling itself closes the list (there the layer locking stops); none for a vacuum.
+    pub fn kinks_m(&self) -> Vec<f64> {
+        let bases: Vec<f64> = match self {
+            AtmosphereModel::Us76Hybrid(_) => us76::kink_altitudes_m(),
+            AtmosphereModel::Tewari(_) => tewari::TABLE.iter().map(|l| l.base_m).collect(),
+            AtmosphereModel::Vacuum => Vec::new(),
+        };
+        if bases.is_empty() {
+            return bases;
+        }
+        let mut kinks: Vec<f64> = bases
+            .into_iter()
+            .filter(|&h| h > 0.0 && h < KINK_CEILING_M)
+            .collect();
+        kinks.push(KINK_CEILING_M);
+        kinks
+    }
+
     /// Build the model a problem names.
     pub fn new(kind: AtmosphereKind) -> Self {
         match kind {
@@ -84,6 +152,37 @@ impl AtmosphereModel {
 }
 
 impl Atmosphere for AtmosphereModel {
+    #[inline]
+    fn layer(&self, altitude_m: f64) -> usize {
+        match self {
+            AtmosphereModel::Us76Hybrid(a) => a.layer(altitude_m),
+            AtmosphereModel::Tewari(a) => a.layer(altitude_m),
+            AtmosphereModel::Vacuum => 0,
+        }
+    }
+
+    #[inline]
+    fn air(&self, altitude_m: f64, layer: Option<usize>) -> Air {
+        match self {
+            AtmosphereModel::Us76Hybrid(a) => a.air(altitude_m, layer),
+            AtmosphereModel::Tewari(a) => a.air(altitude_m, layer),
+            AtmosphereModel::Vacuum => Air {
+                pressure_pa: 0.0,
+                density_kg_m3: 0.0,
+                speed_of_sound_m_s: 0.0,
+            },
+        }
+    }
+
+    #[inline]
+    fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
+        match self {
+            AtmosphereModel::Us76Hybrid(a) => a.at_layer(altitude_m, layer),
+            AtmosphereModel::Tewari(a) => a.at_layer(altitude_m, layer),
+            AtmosphereModel::Vacuum => self.at(altitude_m),
+        }
+    }
+
     #[inline]
     fn at(&self, altitude_m: f64) -> AtmosphereState {
         match self {

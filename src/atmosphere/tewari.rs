@@ -138,19 +138,20 @@ fn in_layer(i: usize, h_m: f64, p_i: f64, rho_i: f64, tabulated_top: bool) -> (f
     }
 }
 
-impl Atmosphere for TewariAtmosphere {
-    fn at(&self, altitude_m: f64) -> AtmosphereState {
+impl TewariAtmosphere {
+    /// The air at `altitude_m` by the formulas of layer `i`.
+    fn state(&self, altitude_m: f64, i: usize) -> AtmosphereState {
         let h = altitude_m.max(FLOOR_ALTITUDE_M);
         let top = h > CEILING_ALTITUDE_M;
         let h = h.min(CEILING_ALTITUDE_M);
-        let i = layer_index(&self.bases_m[..21], h);
+        let i = i.min(20);
         let layer = TABLE[i];
         let (p, rho) = in_layer(i, h, self.pressure_pa[i], self.density_kg_m3[i], false);
         let t_m = layer.temperature_k + layer.lapse_k_m * (h - layer.base_m);
         let next = TABLE[i + 1];
         let frac = (h - layer.base_m) / (next.base_m - layer.base_m);
         let m = layer.molecular_weight + frac * (next.molecular_weight - layer.molecular_weight);
-        let t = m * t_m / M0;
+        let t = (m * t_m / M0).max(1.0);
         AtmosphereState {
             temperature_k: t,
             pressure_pa: if top { 0.0 } else { p },
@@ -158,5 +159,22 @@ impl Atmosphere for TewariAtmosphere {
             speed_of_sound_m_s: (GAMMA * R_J_KG_K * t).sqrt(),
             viscosity_pa_s: sutherland_viscosity_pa_s(t),
         }
+    }
+}
+
+impl Atmosphere for TewariAtmosphere {
+    fn at(&self, altitude_m: f64) -> AtmosphereState {
+        self.state(altitude_m, self.layer(altitude_m))
+    }
+
+    fn layer(&self, altitude_m: f64) -> usize {
+        layer_index(
+            &self.bases_m[..21],
+            altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M),
+        )
+    }
+
+    fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
+        self.state(altitude_m, layer)
     }
 }

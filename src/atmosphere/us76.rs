@@ -20,7 +20,7 @@
 
 use super::tewari::TABLE;
 use super::{
-    layer_index, sutherland_viscosity_pa_s, Atmosphere, AtmosphereState, CEILING_ALTITUDE_M,
+    layer_index, sutherland_viscosity_pa_s, Air, Atmosphere, AtmosphereState, CEILING_ALTITUDE_M,
     FLOOR_ALTITUDE_M,
 };
 
@@ -139,27 +139,89 @@ impl Us76Hybrid {
         }
     }
 
-    /// Molecular-scale temperature (K) and pressure (Pa) at geometric altitude `z_m`.
-    fn temperature_pressure(&self, z_m: f64) -> (f64, f64) {
-        if z_m < JUNCTION_M {
-            let h = GEOPOTENTIAL_RADIUS_M * z_m / (GEOPOTENTIAL_RADIUS_M + z_m);
-            let b = layer_index(&BASES_GEOPOTENTIAL_M[..7], h);
-            let dh = h - BASES_GEOPOTENTIAL_M[b];
-            let t_b = self.base_temperature_k[b];
-            let lapse = LAPSE_K_PER_M[b];
-            let p = self.base_pressure_pa[b] * geopotential_log_ratio(t_b, lapse, dh).exp();
-            (t_b + lapse * dh, p)
+    /// The layer of an id of [`Atmosphere::layer`].
+    fn layer_of_id(layer: usize) -> Layer {
+        if layer < 7 {
+            Layer::Lower(layer)
         } else {
-            let k = layer_index(&self.upper_base_m[..UPPER_LAYERS - 1], z_m);
-            let (z_b, t_b) = (self.upper_base_m[k], self.upper_temperature_k[k]);
-            let lapse = (self.upper_temperature_k[k + 1] - t_b) / (self.upper_base_m[k + 1] - z_b);
-            let i = hydrostatic_integral(t_b, lapse, z_b, z_m);
-            (
-                t_b + lapse * (z_m - z_b),
-                self.upper_pressure_pa[k] * (-upper_constant() * i).exp(),
-            )
+            Layer::Upper((layer - 7).min(UPPER_LAYERS - 2))
         }
     }
+
+    /// The layer holding geometric altitude `z_m`: a 1976 layer below 86 km (index into the
+    /// geopotential bases), a 1962 one above (index into the upper bases).
+    fn layer_of(&self, z_m: f64) -> Layer {
+        if z_m < JUNCTION_M {
+            let h = GEOPOTENTIAL_RADIUS_M * z_m / (GEOPOTENTIAL_RADIUS_M + z_m);
+            Layer::Lower(layer_index(&BASES_GEOPOTENTIAL_M[..7], h))
+        } else {
+            Layer::Upper(layer_index(&self.upper_base_m[..UPPER_LAYERS - 1], z_m))
+        }
+    }
+
+    /// Molecular-scale temperature (K) and pressure (Pa) at geometric altitude `z_m` by the
+    /// formulas of `layer` (continued analytically beyond its bounds).
+    fn temperature_pressure(&self, z_m: f64, layer: Layer) -> (f64, f64) {
+        match layer {
+            Layer::Lower(b) => {
+                let h = GEOPOTENTIAL_RADIUS_M * z_m / (GEOPOTENTIAL_RADIUS_M + z_m);
+                let dh = h - BASES_GEOPOTENTIAL_M[b];
+                let t_b = self.base_temperature_k[b];
+                let lapse = LAPSE_K_PER_M[b];
+                let p = self.base_pressure_pa[b] * geopotential_log_ratio(t_b, lapse, dh).exp();
+                (t_b + lapse * dh, p)
+            }
+            Layer::Upper(k) => {
+                let (z_b, t_b) = (self.upper_base_m[k], self.upper_temperature_k[k]);
+                let lapse =
+                    (self.upper_temperature_k[k + 1] - t_b) / (self.upper_base_m[k + 1] - z_b);
+                let i = hydrostatic_integral(t_b, lapse, z_b, z_m);
+                (
+                    t_b + lapse * (z_m - z_b),
+                    self.upper_pressure_pa[k] * (-upper_constant() * i).exp(),
+                )
+            }
+        }
+    }
+
+    /// The air at `altitude_m` by the formulas of `layer`.
+    #[inline]
+    fn state(&self, altitude_m: f64, layer: Layer) -> AtmosphereState {
+        let z = altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M);
+        let (t_m, p) = self.temperature_pressure(z, layer);
+        let t_m = t_m.max(1.0);
+        let t = t_m * molecular_weight_ratio(&self.upper_base_m, z);
+        let vacuum = altitude_m > CEILING_ALTITUDE_M;
+        AtmosphereState {
+            temperature_k: t,
+            pressure_pa: if vacuum { 0.0 } else { p },
+            density_kg_m3: if vacuum {
+                0.0
+            } else {
+                p * SEA_LEVEL_MOLECULAR_WEIGHT / (GAS_CONSTANT_J_KMOL_K * t_m)
+            },
+            speed_of_sound_m_s: (GAMMA * GAS_CONSTANT_J_KMOL_K * t_m / SEA_LEVEL_MOLECULAR_WEIGHT)
+                .sqrt(),
+            viscosity_pa_s: sutherland_viscosity_pa_s(t),
+        }
+    }
+}
+
+/// A layer of the hybrid model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layer {
+    Lower(usize),
+    Upper(usize),
+}
+
+/// The geometric altitudes of the layer bases, where the lapse rate changes: the 1976 geopotential
+/// bases converted (Z = r0 H / (r0 - H)), the 86 km junction and the 1962 bases above, m.
+pub(crate) fn kink_altitudes_m() -> Vec<f64> {
+    let lower = BASES_GEOPOTENTIAL_M[1..7]
+        .iter()
+        .map(|&h| GEOPOTENTIAL_RADIUS_M * h / (GEOPOTENTIAL_RADIUS_M - h));
+    let upper = TABLE[JUNCTION_ROW..].iter().map(|l| l.base_m);
+    lower.chain(upper).collect()
 }
 
 /// g0 M0 r0^2 / R*, K m.
@@ -190,20 +252,45 @@ fn molecular_weight_ratio(upper_base_m: &[f64; UPPER_LAYERS], z_m: f64) -> f64 {
 impl Atmosphere for Us76Hybrid {
     fn at(&self, altitude_m: f64) -> AtmosphereState {
         let z = altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M);
-        let (t_m, p) = self.temperature_pressure(z);
-        let t = t_m * molecular_weight_ratio(&self.upper_base_m, z);
-        let vacuum = altitude_m > CEILING_ALTITUDE_M;
-        AtmosphereState {
-            temperature_k: t,
-            pressure_pa: if vacuum { 0.0 } else { p },
-            density_kg_m3: if vacuum {
-                0.0
-            } else {
-                p * SEA_LEVEL_MOLECULAR_WEIGHT / (GAS_CONSTANT_J_KMOL_K * t_m)
-            },
+        self.state(altitude_m, self.layer_of(z))
+    }
+
+    #[inline]
+    fn air(&self, altitude_m: f64, layer: Option<usize>) -> Air {
+        let z = altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M);
+        let l = match layer {
+            Some(l) => Self::layer_of_id(l),
+            None => self.layer_of(z),
+        };
+        let (t_m, p) = self.temperature_pressure(z, l);
+        let t_m = t_m.max(1.0);
+        if altitude_m > CEILING_ALTITUDE_M {
+            return Air {
+                pressure_pa: 0.0,
+                density_kg_m3: 0.0,
+                speed_of_sound_m_s: (GAMMA * GAS_CONSTANT_J_KMOL_K * t_m
+                    / SEA_LEVEL_MOLECULAR_WEIGHT)
+                    .sqrt(),
+            };
+        }
+        Air {
+            pressure_pa: p,
+            density_kg_m3: p * SEA_LEVEL_MOLECULAR_WEIGHT / (GAS_CONSTANT_J_KMOL_K * t_m),
             speed_of_sound_m_s: (GAMMA * GAS_CONSTANT_J_KMOL_K * t_m / SEA_LEVEL_MOLECULAR_WEIGHT)
                 .sqrt(),
-            viscosity_pa_s: sutherland_viscosity_pa_s(t),
         }
+    }
+
+    /// 0-6 the 1976 layers, 7 and above the 1962 ones.
+    fn layer(&self, altitude_m: f64) -> usize {
+        match self.layer_of(altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M)) {
+            Layer::Lower(b) => b,
+            Layer::Upper(k) => 7 + k,
+        }
+    }
+
+    #[inline]
+    fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
+        self.state(altitude_m, Self::layer_of_id(layer))
     }
 }

@@ -28,8 +28,8 @@ impl LocalHorizon {
     /// The basis at (delta, lambda), rad.
     #[inline]
     pub fn new(delta_rad: f64, lambda_rad: f64) -> Self {
-        let (sd, cd) = delta_rad.sin_cos();
-        let (sl, cl) = lambda_rad.sin_cos();
+        let (sd, cd) = super::trig::sin_cos(delta_rad);
+        let (sl, cl) = super::trig::sin_cos(lambda_rad);
         LocalHorizon {
             east: Vector3::new(-sl, cl, 0.0),
             north: Vector3::new(-sd * cl, -sd * sl, cd),
@@ -54,8 +54,8 @@ impl LocalHorizon {
 /// u_v = (cos phi sin A, cos phi cos A, sin phi) (models.md §1.1).
 #[inline]
 pub fn direction_enu(phi_rad: f64, heading_rad: f64) -> Vector3<f64> {
-    let (sp, cp) = phi_rad.sin_cos();
-    let (sa, ca) = heading_rad.sin_cos();
+    let (sp, cp) = super::trig::sin_cos(phi_rad);
+    let (sa, ca) = super::trig::sin_cos(heading_rad);
     Vector3::new(cp * sa, cp * ca, sp)
 }
 

@@ -5,3 +5,4 @@
 pub mod cartesian;
 pub mod frames;
 pub mod spherical;
+pub mod trig;

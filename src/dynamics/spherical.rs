@@ -29,6 +29,7 @@
 //! - **The poles** (l' carries 1/cos delta): within 1e-9 of a pole, l' and the tan(delta) term are
 //!   set to zero; a flight through a pole should use the Cartesian form.
 
+use super::trig::sin_cos;
 use crate::gravity::Gravity;
 use nalgebra::SVector;
 
@@ -107,9 +108,9 @@ impl Trig {
     #[inline]
     pub fn of(y: &SphericalState) -> Self {
         Trig {
-            lat: y[LAT].sin_cos(),
-            fpa: y[FPA].sin_cos(),
-            heading: y[HEADING].sin_cos(),
+            lat: sin_cos(y[LAT]),
+            fpa: sin_cos(y[FPA]),
+            heading: sin_cos(y[HEADING]),
         }
     }
 }

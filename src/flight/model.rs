@@ -24,6 +24,8 @@ pub struct Environment {
     pub shape: EarthShape,
     /// Earth rotation rate used by the dynamics, rad/s (0 when rotation is off).
     pub omega_rad_s: f64,
+    /// Altitudes where the atmosphere's temperature profile has a corner (flight events), m.
+    pub kinks_m: Vec<f64>,
 }
 
 impl Environment {
@@ -43,8 +45,6 @@ pub struct Frames {
     pub theta0_rad: f64,
     /// J2000 to mean-of-date precession matrix.
     pub precession: Matrix3<f64>,
-    /// Mean-of-date to TEME (true equator, mean equinox of date) at the epoch.
-    pub teme: Matrix3<f64>,
 }
 
 /// Everything fixed over a flight.
@@ -79,6 +79,12 @@ pub struct Config {
     pub axis: Option<Vector3<f64>>,
     /// The drag configuration.
     pub aero: Aero,
+    /// The atmosphere layer the phase is evaluated with (`Atmosphere::at_layer`); `None`: the
+    /// layer of each altitude.
+    pub air_layer: Option<usize>,
+    /// The Cd table (index) and the stretch of it the phase is evaluated with (`CdCurve::at_in`);
+    /// `None`: each Mach number in its own interval.
+    pub cd_piece: Option<(usize, crate::aero::CdStretch)>,
 }
 
 /// What the forces are at one instant (for outputs and constraints).
@@ -100,6 +106,16 @@ pub struct Forces {
     pub axial_load_g: f64,
     /// Altitude, m.
     pub altitude_m: f64,
+}
+
+/// The scalar forces at one instant.
+#[derive(Debug, Clone, Copy)]
+struct ThrustAndDrag {
+    thrust_n: f64,
+    mdot_kg_s: f64,
+    drag_n: f64,
+    mach: f64,
+    q_pa: f64,
 }
 
 /// Why a problem cannot be turned into a model (things validation checks as well).
@@ -128,7 +144,6 @@ impl Frames {
             epoch_jd,
             theta0_rad: frames::gmst_rad(epoch_jd),
             precession: frames::precession_j2000_to_mod(epoch_jd),
-            teme: frames::mod_to_teme(epoch_jd),
         }
     }
 }
@@ -137,9 +152,11 @@ impl Model {
     /// The model of a (validated) problem, its first configuration and its initial state.
     pub fn new(p: &Problem) -> Result<(Model, Config, SphericalState), ModelError> {
         let env = &p.environment;
+        let atmosphere = AtmosphereModel::new(env.atmosphere);
         let environment = Environment {
             gravity: Gravity::new(env.gravity, env.gravity_constants),
-            atmosphere: AtmosphereModel::new(env.atmosphere),
+            kinks_m: atmosphere.kinks_m(),
+            atmosphere,
             shape: env.earth_shape,
             omega_rad_s: if env.earth_rotation {
                 ROTATION_RATE_RAD_S
@@ -212,6 +229,8 @@ impl Model {
             on_rail,
             axis: None,
             aero: model.vehicle.aero_of(0),
+            air_layer: None,
+            cd_piece: None,
         };
         Ok((model, config, y0))
     }
@@ -225,17 +244,38 @@ impl Model {
     /// Altitude of a spherical state, m.
     #[inline]
     pub fn altitude_m(&self, y: &SphericalState) -> f64 {
-        self.env
-            .shape
-            .altitude_m(y[spherical::R], y[spherical::LAT])
+        // The same arithmetic as the equations of motion', so that events and phases agree with
+        // them to the last bit.
+        let (sd, cd) = crate::dynamics::trig::sin_cos(y[spherical::LAT]);
+        y[spherical::R] - self.env.shape.radius_from_cos_m(cd, sd)
+    }
+
+    /// The Mach number of state `y` under `cfg` (its locked atmosphere layer): planet-relative
+    /// speed over the speed of sound, 0 in a vacuum.
+    pub fn mach(&self, cfg: &Config, y: &SphericalState) -> f64 {
+        let altitude = self.altitude_m(y);
+        let air = self.env.atmosphere.air(altitude, cfg.air_layer);
+        if air.speed_of_sound_m_s > 0.0 {
+            y[spherical::SPEED] / air.speed_of_sound_m_s
+        } else {
+            0.0
+        }
+    }
+
+    /// Rate of change of altitude from the state's derivative `dy`, m/s: r' - R'(delta) delta'.
+    #[inline]
+    pub fn climb_rate_from_derivative(&self, y: &SphericalState, dy: &SphericalState) -> f64 {
+        dy[spherical::R]
+            - self.env.shape.radius_slope_m_per_rad(y[spherical::LAT]) * dy[spherical::LAT]
     }
 
     /// Rate of change of altitude, m/s: r' - R'(delta) delta'.
     #[inline]
     pub fn climb_rate_m_s(&self, y: &SphericalState) -> f64 {
-        let (sp, cp) = y[spherical::FPA].sin_cos();
+        let (sp, cp) = crate::dynamics::trig::sin_cos(y[spherical::FPA]);
         let v = y[spherical::SPEED];
-        let delta_dot = v * cp * y[spherical::HEADING].cos() / y[spherical::R];
+        let delta_dot =
+            v * cp * crate::dynamics::trig::sin_cos(y[spherical::HEADING]).1 / y[spherical::R];
         v * sp - self.env.shape.radius_slope_m_per_rad(y[spherical::LAT]) * delta_dot
     }
 
@@ -322,9 +362,52 @@ impl Model {
         u_v: &Vector3<f64>,
         speed: f64,
         mass_kg: f64,
-    ) -> (Forces, AtmosphereState) {
+    ) -> Forces {
         let altitude = self.env.shape.altitude_m(r, delta);
-        let air = self.env.atmosphere.at(altitude);
+        self.forces_at_altitude(cfg, t, altitude, delta, lon, u_v, speed, mass_kg)
+    }
+
+    /// As [`Model::forces`], with the altitude given (the caller may have the latitude's cosine).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub fn forces_at_altitude(
+        &self,
+        cfg: &Config,
+        t: f64,
+        altitude: f64,
+        delta: f64,
+        lon: f64,
+        u_v: &Vector3<f64>,
+        speed: f64,
+        mass_kg: f64,
+    ) -> Forces {
+        let a = self.aerodynamics_and_thrust(cfg, t, altitude, speed);
+        let (thrust, drag, mach, q, mdot) = (a.thrust_n, a.drag_n, a.mach, a.q_pa, a.mdot_kg_s);
+        let axis = self.axis_enu(cfg, t, delta, lon, u_v);
+        let f = (axis * thrust - u_v * drag) / mass_kg;
+        Forces {
+            specific_force_enu: f,
+            mass_flow_kg_s: mdot,
+            thrust_n: thrust,
+            drag_n: drag,
+            mach,
+            dynamic_pressure_pa: q,
+            axial_load_g: (thrust - drag * axis.dot(u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
+            altitude_m: altitude,
+        }
+    }
+
+    /// Thrust, mass flow, drag, Mach number and dynamic pressure at `altitude` and air-relative
+    /// `speed` (the scalar part of [`Model::forces`]).
+    #[inline]
+    fn aerodynamics_and_thrust(
+        &self,
+        cfg: &Config,
+        t: f64,
+        altitude: f64,
+        speed: f64,
+    ) -> ThrustAndDrag {
+        let air = self.env.atmosphere.air(altitude, cfg.air_layer);
         let mut thrust = 0.0;
         let mut mdot = 0.0;
         for (mounted, ign) in self.vehicle.engines.iter().zip(&cfg.ignited_at) {
@@ -346,21 +429,49 @@ impl Model {
         } else {
             cfg.aero.cd_power_off
         };
-        let cd = table.map_or(0.0, |i| v.cd_tables[i].cd_at(mach)) * v.cd_scale;
-        let drag = q * cfg.aero.area_m2 * cd;
-        let axis = self.axis_enu(cfg, t, delta, lon, u_v);
-        let f = (axis * thrust - u_v * drag) / mass_kg;
-        let forces = Forces {
-            specific_force_enu: f,
-            mass_flow_kg_s: mdot,
+        let cd = match (table, cfg.cd_piece) {
+            (Some(i), Some((locked, stretch))) if locked == i => {
+                v.cd_tables[i].at_in(mach, stretch)
+            }
+            (Some(i), _) => v.cd_tables[i].at(mach),
+            (None, _) => 0.0,
+        } * v.cd_scale;
+        ThrustAndDrag {
             thrust_n: thrust,
-            drag_n: drag,
+            mdot_kg_s: mdot,
+            drag_n: q * cfg.aero.area_m2 * cd,
             mach,
-            dynamic_pressure_pa: q,
-            axial_load_g: (thrust - drag * axis.dot(u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
+            q_pa: q,
+        }
+    }
+
+    /// The forces' scalars at state `y` (Mach number, dynamic pressure, axial load, altitude,
+    /// thrust, drag; `specific_force_enu` left zero) for the tracker's peak searches: as
+    /// [`Model::spherical_rhs`] gives them, without the equations of motion, and without the
+    /// direction of flight where the body axis lies along it.
+    pub fn loads(&self, cfg: &Config, t: f64, y: &SphericalState) -> Forces {
+        let along_velocity = cfg.on_rail
+            || matches!(
+                self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing),
+                None | Some(Pointing::Velocity)
+            );
+        if !along_velocity {
+            return self.spherical_rhs(cfg, t, y).1;
+        }
+        let (sd, cd) = crate::dynamics::trig::sin_cos(y[spherical::LAT]);
+        let altitude = y[spherical::R] - self.env.shape.radius_from_cos_m(cd, sd);
+        let a = self.aerodynamics_and_thrust(cfg, t, altitude, y[spherical::SPEED]);
+        let m = y[spherical::MASS];
+        Forces {
+            specific_force_enu: Vector3::zeros(),
+            mass_flow_kg_s: a.mdot_kg_s,
+            thrust_n: a.thrust_n,
+            drag_n: a.drag_n,
+            mach: a.mach,
+            dynamic_pressure_pa: a.q_pa,
+            axial_load_g: (a.thrust_n - a.drag_n) / (m * STANDARD_GRAVITY_M_S2),
             altitude_m: altitude,
-        };
-        (forces, air)
+        }
     }
 
     /// Derivative of the spherical state, with the forces behind it.
@@ -376,10 +487,11 @@ impl Model {
         let (sa, ca) = trig.heading;
         let u_v = Vector3::new(cp * sa, cp * ca, sp);
         let v = y[spherical::SPEED];
-        let (mut forces, _) = self.forces(
+        let altitude = y[spherical::R] - self.env.shape.radius_from_cos_m(trig.lat.1, trig.lat.0);
+        let mut forces = self.forces_at_altitude(
             cfg,
             t,
-            y[spherical::R],
+            altitude,
             y[spherical::LAT],
             y[spherical::LON],
             &u_v,
@@ -424,7 +536,7 @@ impl Model {
         let pf = frames::inertial_to_planet_fixed(&c, theta, self.env.omega_rad_s);
         let basis_ecef = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad);
         let u_v = frames::direction_enu(pf.flight_path_angle_rad, pf.heading_rad);
-        let (forces, _) = self.forces(
+        let forces = self.forces(
             cfg,
             t,
             pf.radius_m,
@@ -480,7 +592,8 @@ impl Model {
     /// equator moves by well under 0.001 arcsec, so the epoch's matrix serves.
     pub fn elements_of_date(&self, t_s: f64, y: &SphericalState) -> orbit::Elements {
         let c = self.inertial(t_s, y);
-        let m = self.frames.teme;
+        // Computed here, not with the model: only summaries want it (106 nutation terms).
+        let m = frames::mod_to_teme(self.frames.epoch_jd);
         orbit::elements_from_state(
             &(m * c.position_m),
             &(m * c.velocity_m_s),

@@ -185,52 +185,131 @@ pub struct SegmentObserver<'a> {
     pub cfg: &'a Config,
     /// The forces at the end of the previous step (the start of the next one).
     pub last: Option<(f64, Forces)>,
+    /// The integrator's latest evaluation (time, state, forces): reused where it is at a step's
+    /// end.
+    pub latest: &'a std::cell::Cell<Option<(f64, SphericalState, SphericalState, Forces)>>,
 }
 
-/// The maximum of `f` on [a, b] by golden-section search, to a span of 1e-10 (b - a) or a few ulps
-/// of t: (t, f(t)).
+/// The maximum of `f` on [a, b] by Brent's method (parabolic interpolation safeguarded by golden
+/// sections; Brent 1973, *Algorithms for Minimization without Derivatives*, ch. 5): (t, f(t)).
 ///
-/// Kiefer (1953); the function is unimodal on a step that holds an interior peak.
-fn golden_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+/// The peak's time is located to 1e-8 of the span (or a few ulps of t), so its value to about
+/// 1e-16 relative: the function is flat there. At most 60 evaluations.
+fn brent_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // (3 - sqrt 5) / 2
+    let g = |x: f64| -f(x);
     let (mut a, mut b) = (a, b);
-    // Never below a few ulps of the time itself, and at most 80 reductions: (0.618)^80 ~ 2e-17.
-    let tol = (1e-10 * (b - a)).max(4.0 * f64::EPSILON * a.abs().max(b.abs()));
-    let mut c = b - INV_PHI * (b - a);
-    let mut d = a + INV_PHI * (b - a);
-    let (mut fc, mut fd) = (f(c), f(d));
-    for _ in 0..80 {
-        if b - a <= tol {
+    let floor = (1e-8 * (b - a)).max(4.0 * f64::EPSILON * a.abs().max(b.abs()));
+    let mut x = a + C * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = g(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0_f64, 0.0_f64);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        let tol1 = floor;
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
             break;
         }
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - INV_PHI * (b - a);
-            fc = f(c);
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // The parabola through (x, w, v).
+            let r = (x - w) * (fx - fv);
+            let q0 = (x - v) * (fx - fw);
+            let mut p = (x - v) * q0 - (x - w) * r;
+            let mut q = 2.0 * (q0 - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            let e_prev = e;
+            e = d;
+            if p.abs() < (0.5 * q * e_prev).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(m - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= m { a - x } else { b - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
         } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + INV_PHI * (b - a);
-            fd = f(d);
+            x + tol1.copysign(d)
+        };
+        let fu = g(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    let t = 0.5 * (a + b);
-    (t, f(t))
+    (x, -fx)
+}
+
+impl SegmentObserver<'_> {
+    /// The rows of `trajectory.csv` on the output grid inside `step`, when recording.
+    fn sample_rows<D: Dense<8>>(&mut self, step: &D) {
+        let (t0, t1) = (step.t_start(), step.t_end());
+        if self.tracker.record {
+            loop {
+                let t = self.tracker.next_sample as f64 * self.tracker.interval_s;
+                if t > t1 + 1e-9 {
+                    break;
+                }
+                if t >= t0 - 1e-9 {
+                    let y = step.eval(t.clamp(t0, t1));
+                    let s = Tracker::sample(self.model, self.cfg, t, &y);
+                    self.tracker.samples.push(s);
+                }
+                self.tracker.next_sample += 1;
+            }
+        }
+    }
 }
 
 impl StepObserver<8> for SegmentObserver<'_> {
     fn on_step<D: Dense<8>>(&mut self, step: &D) {
         let (t0, t1) = (step.t_start(), step.t_end());
         let tm = 0.5 * (t0 + t1);
-        let eval = |t: f64| self.model.spherical_rhs(self.cfg, t, &step.eval(t)).1;
+        let eval = |t: f64| self.model.loads(self.cfg, t, &step.eval(t));
         let f0 = match self.last {
             Some((t, f)) if t == t0 => f,
             _ => eval(t0),
         };
-        let (fm, f1) = (eval(tm), eval(t1));
+        // The integrator's last evaluation of an accepted Dormand-Prince step is at its end (FSAL);
+        // the interpolant gives that state again to rounding.
+        let at_end = |y: &SphericalState| {
+            let e = step.eval(t1);
+            y.iter()
+                .zip(e.iter())
+                .all(|(a, b)| (a - b).abs() <= 1e-12 * a.abs().max(1.0))
+        };
+        let f1 = match self.latest.get() {
+            Some((t, y, _, f)) if t == t1 && at_end(&y) => f,
+            _ => eval(t1),
+        };
         // Which running record each quantity is offered to (descent records after the ascent).
         let quantities: [fn(&Forces) -> f64; 5] = [
             |f| f.dynamic_pressure_pa,
@@ -251,62 +330,69 @@ impl StepObserver<8> for SegmentObserver<'_> {
                 _ => None,
             }
         };
-        // A step can raise a record only if one of its three samples is within reach of it.
+        // A step can raise a record only if its ends come within reach of it: within 10 % of it
+        // and their own difference (an interior peak cannot rise further above both ends in a
+        // step the integrator accepted). The midpoint is flown only for those.
         let candidates: Vec<usize> = (0..quantities.len())
             .filter(|&i| {
                 let q = quantities[i];
-                let top = q(&f0).max(q(&fm)).max(q(&f1));
-                record_of(i).is_some_and(|r| top >= r - 1e-9 * r.abs())
+                let (q0, q1) = (q(&f0), q(&f1));
+                record_of(i).is_some_and(|r| {
+                    !r.is_finite() || q0.max(q1) >= r - 0.1 * r.abs() - (q1 - q0).abs()
+                })
             })
             .collect();
+        if candidates.is_empty() {
+            self.tracker.offer(&f0, t0);
+            self.tracker.offer(&f1, t1);
+            self.last = Some((t1, f1));
+            self.sample_rows(step);
+            return;
+        }
+        let fm = eval(tm);
         self.tracker.offer(&f0, t0);
         self.tracker.offer(&fm, tm);
         self.tracker.offer(&f1, t1);
-        // A step whose quantity rises at its start and falls at its end holds an interior peak:
-        // locate it on the interpolant (the peak is then smooth in the inputs, as constraints need).
-        let delta = 1e-6 * (t1 - t0);
+        // A step holds an interior peak of a quantity where the parabola through its three samples
+        // is concave with its vertex inside (a small margin catches peaks at the ends): locate the
+        // peak there on the interpolant, so that it is smooth in the inputs, as constraints need.
         for i in candidates {
             let q = quantities[i];
-            if (t1 - t0) <= 0.0 || q(&fm) < q(&f0).max(q(&f1)) - 0.5 * (q(&f0) - q(&f1)).abs() {
+            let (q0, qm, q1) = (q(&f0), q(&fm), q(&f1));
+            let curvature = 2.0 * (q0 + q1) - 4.0 * qm;
+            if (t1 - t0) <= 0.0 || curvature >= 0.0 {
                 continue;
             }
-            let rising = q(&eval(t0 + delta)) > q(&f0);
-            let falling = q(&eval(t1 - delta)) > q(&f1);
-            if rising && falling {
-                let (t, _) = golden_max(&|t| q(&eval(t)), t0, t1);
+            let vertex = -(4.0 * qm - 3.0 * q0 - q1) / (2.0 * curvature);
+            if (-0.05..=1.05).contains(&vertex) {
+                let (t, _) = brent_max(&|t| q(&eval(t)), t0, t1);
                 let f = eval(t);
                 self.tracker.offer(&f, t);
             }
         }
         self.last = Some((t1, f1));
-        if self.tracker.record {
-            loop {
-                let t = self.tracker.next_sample as f64 * self.tracker.interval_s;
-                if t > t1 + 1e-9 {
-                    break;
-                }
-                if t >= t0 - 1e-9 {
-                    let y = step.eval(t.clamp(t0, t1));
-                    let s = Tracker::sample(self.model, self.cfg, t, &y);
-                    self.tracker.samples.push(s);
-                }
-                self.tracker.next_sample += 1;
-            }
-        }
+        self.sample_rows(step);
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::golden_max;
+    use super::brent_max;
+    use std::cell::Cell;
 
     #[test]
-    fn golden_section_finds_a_peak_and_ends_far_from_t_zero() {
-        let (t, f) = golden_max(&|t: f64| -(t - 2.3).powi(2) + 1.0, 0.0, 5.0);
-        assert!((t - 2.3).abs() < 1e-8 && (f - 1.0).abs() < 1e-12);
-        // A 10 ms step at t = 1e6 s: 1e-10 of it is below an ulp of t; the search still ends.
+    fn brent_finds_a_peak_quickly_and_ends_far_from_t_zero() {
+        let n = Cell::new(0);
+        let f = |t: f64| {
+            n.set(n.get() + 1);
+            -(t - 2.3).powi(2) + 1.0 + 0.1 * (t - 2.3).powi(3)
+        };
+        let (t, v) = brent_max(&f, 0.0, 5.0);
+        assert!((t - 2.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-14, "{t} {v}");
+        assert!(n.get() < 20, "{} evaluations", n.get());
+        // A 10 ms step at t = 1e6 s: 1e-8 of it is below an ulp of t; the search still ends.
         let peak = 1e6 + 0.004;
-        let (t, _) = golden_max(&|t: f64| -(t - peak).powi(2), 1e6, 1e6 + 0.01);
+        let (t, _) = brent_max(&|t: f64| -(t - peak).powi(2), 1e6, 1e6 + 0.01);
         assert!((t - peak).abs() < 1e-6, "{t}");
     }
 }

@@ -5,12 +5,19 @@ use super::model::{Config, Model};
 use super::record::{self, Peak, Tracker};
 use super::sequence::{Action, Armed, Sequencer};
 use super::{EventRecord, FlightStatus, FlyOptions};
+use crate::atmosphere::Atmosphere;
 use crate::dynamics::frames;
 use crate::dynamics::spherical::{self, SphericalState};
 use crate::integrate::{self, Direction, Event, IntegrationError, Settings, Stats};
 use crate::problem::{Condition, ConditionOp, ConditionQuantity, Method, Problem, StopAt};
 use crate::vehicle::Pointing;
 use nalgebra::{SVector, Vector3};
+
+/// The integrator's latest evaluation: time, state and the forces there.
+type Latest = std::cell::Cell<Option<(f64, SphericalState, SphericalState, super::model::Forces)>>;
+
+/// The function g(t, y) of a state event.
+type EventFunction<'a> = Box<dyn Fn(f64, &SphericalState) -> f64 + 'a>;
 
 /// A zero-length rail (a pad) releases the vehicle once it has moved this far, m.
 const PAD_RELEASE_M: f64 = 1e-6;
@@ -26,6 +33,11 @@ pub enum StateEvent {
     Impact,
     /// The conditions of armed action `i` come to hold.
     Condition(usize),
+    /// The altitude crosses a corner of the atmosphere's temperature profile (index into the
+    /// environment's kinks).
+    Layer(usize),
+    /// The Mach number crosses a point of the Cd table in use (its index in the table).
+    MachPoint(usize),
 }
 
 /// What a finished run hands back.
@@ -61,6 +73,10 @@ pub struct Run<'m> {
     stats: Stats,
     settings: Settings<8>,
     last_step: f64,
+    /// The corner (an atmosphere layer or a Cd-table point) the last phase ended on, whether it
+    /// was crossed upward, and the Cd table in use then.
+    crossed: Option<(StateEvent, bool)>,
+    crossed_table: Option<usize>,
     message: Option<String>,
 }
 
@@ -76,13 +92,21 @@ impl<'m> Run<'m> {
         let ig = &problem.integrator;
         let rtol = ig.rtol * options.tolerance_factor;
         // Absolute floors per component: r, delta, l, v, phi, A, m, s.
-        let floors = SVector::<f64, 8>::from([1.0e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1.0e3]);
+        // Error scales per component, r, delta, l, v, phi, A, m, s: the radius relative to the
+        // altitude (offset Re) with a 1 km floor; latitude, longitude and heading absolutely, to rtol
+        // rad (their origins are arbitrary: a tolerance relative to their values would be 1,000
+        // times tighter heading north than east); the flight-path angle relative to itself with a
+        // 1 mrad floor (tight near the horizontal, where the altitude is most sensitive to it);
+        // speed, mass and path relative with floors of 10 m/s, 1 kg and 1 km.
+        let floors = SVector::<f64, 8>::from([1.0e3, 1.0, 1.0, 10.0, 1e-3, 1.0, 1.0, 1.0e3]);
+        let relative = SVector::<f64, 8>::from([1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0]);
         let mut offset = SVector::<f64, 8>::zeros();
         offset[spherical::R] = crate::earth::EQUATORIAL_RADIUS_M;
         let settings = Settings {
             rtol,
             atol: floors * rtol,
             offset,
+            relative,
             step_s: match ig.method {
                 Method::Rk4 => ig.step_s * options.tolerance_factor.sqrt().sqrt(),
                 Method::Dopri5 => 0.0,
@@ -128,6 +152,8 @@ impl<'m> Run<'m> {
             stats: Stats::default(),
             settings,
             last_step: 0.0,
+            crossed: None,
+            crossed_table: None,
             message: None,
         };
         run.wait_for_triggers();
@@ -395,9 +421,9 @@ impl<'m> Run<'m> {
         None
     }
 
-    /// The state events watched in the current phase.
-    fn watched(&self) -> Vec<StateEvent> {
-        let mut kinds = Vec::with_capacity(3 + self.seq.armed.len());
+    /// The state events watched in a phase flown under `cfg` (locked to its layer and piece).
+    fn watched(&self, cfg: &Config) -> Vec<StateEvent> {
+        let mut kinds = Vec::with_capacity(7 + self.seq.armed.len());
         if self.cfg.on_rail {
             kinds.push(StateEvent::RailExit);
         }
@@ -408,7 +434,128 @@ impl<'m> Run<'m> {
             kinds.push(StateEvent::Impact);
         }
         kinds.extend((0..self.seq.armed.len()).map(StateEvent::Condition));
+        // The atmosphere's corners that bound the phase's altitude band (only the ceiling from
+        // above it).
+        let band = self.altitude_band();
+        kinds.extend(band.checked_sub(1).map(StateEvent::Layer));
+        if band < self.model.env.kinks_m.len() {
+            kinds.push(StateEvent::Layer(band));
+        }
+        // The Cd table's corners at the ends of the stretch.
+        if let Some((_, stretch)) = cfg.cd_piece {
+            kinds.extend(stretch.lower.map(StateEvent::MachPoint));
+            kinds.extend(stretch.upper.map(StateEvent::MachPoint));
+        }
         kinds
+    }
+
+    /// How many of the atmosphere's corners lie below the current state: the altitude band the
+    /// phase is flown in. Just after a corner was crossed, the side it was crossed to (the
+    /// altitude itself may round to either side of it).
+    fn altitude_band(&self) -> usize {
+        match self.crossed {
+            Some((StateEvent::Layer(i), upward)) => i + usize::from(upward),
+            _ => {
+                let h = self.model.altitude_m(&self.y);
+                self.model.env.kinks_m.iter().filter(|&&k| k < h).count()
+            }
+        }
+    }
+
+    /// The configuration a phase is flown with: this one, locked to the atmosphere layer and the
+    /// Cd-table stretch of its start (smooth inside the phase; their bounds are events).
+    fn phase_config(&self) -> Config {
+        let model = self.model;
+        let mut cfg = self.cfg.clone();
+        let kinks = &model.env.kinks_m;
+        let band = self.altitude_band();
+        cfg.air_layer = (band < kinks.len()).then(|| {
+            // An altitude inside the band, a millimetre clear of its corners.
+            let h = model.altitude_m(&self.y);
+            let top = kinks[band] - 1e-3;
+            let bottom = band.checked_sub(1).map_or(f64::NEG_INFINITY, |b| kinks[b] + 1e-3);
+            model.env.atmosphere.layer(h.min(top).max(bottom))
+        });
+        cfg.cd_piece = None;
+        let (_, f) = model.spherical_rhs(&cfg, self.t, &self.y);
+        let table = if f.thrust_n > 0.0 {
+            cfg.aero.cd_power_on
+        } else {
+            cfg.aero.cd_power_off
+        };
+        cfg.cd_piece = table.map(|i| {
+            let curve = &model.vehicle.cd_tables[i];
+            // Just after a corner was crossed, the side it was crossed to.
+            let m = match self.crossed {
+                Some((StateEvent::MachPoint(k), upward)) if self.crossed_table == Some(i) => {
+                    let corner = curve.point_mach(k);
+                    if upward {
+                        f.mach.max(corner.next_up())
+                    } else {
+                        f.mach.min(corner.next_down())
+                    }
+                }
+                _ => f.mach,
+            };
+            (i, curve.stretch(m))
+        });
+        cfg
+    }
+
+    /// The function whose zero is state event `k`.
+    fn event_function<'a>(
+        &self,
+        k: StateEvent,
+        cfg: &'a Config,
+        latest: &'a Latest,
+    ) -> EventFunction<'a>
+    where
+        'm: 'a,
+    {
+        let model = self.model;
+        // The forces of the integrator's latest evaluation, when it was at this very point (an
+        // accepted step's end, where events are checked).
+        let cached = move |t: f64, y: &SphericalState| match latest.get() {
+            Some((tl, yl, _, f)) if tl == t && yl == *y => Some(f),
+            _ => None,
+        };
+        match k {
+            StateEvent::RailExit => {
+                let rail_end = model.rail_length_m.max(PAD_RELEASE_M);
+                Box::new(move |_t, y| y[spherical::PATH] - rail_end)
+            }
+            StateEvent::Apogee => Box::new(move |t, y| match latest.get() {
+                Some((tl, yl, dy, _)) if tl == t && yl == *y => {
+                    model.climb_rate_from_derivative(y, &dy)
+                }
+                _ => model.climb_rate_m_s(y),
+            }),
+            StateEvent::Impact => Box::new(move |t, y| {
+                cached(t, y).map_or_else(|| model.altitude_m(y), |f| f.altitude_m)
+            }),
+            StateEvent::Layer(i) => {
+                let h = model.env.kinks_m[i];
+                Box::new(move |t, y| {
+                    cached(t, y).map_or_else(|| model.altitude_m(y), |f| f.altitude_m) - h
+                })
+            }
+            StateEvent::MachPoint(k) => {
+                let m = cfg.cd_piece.map_or(f64::INFINITY, |(table, _)| {
+                    model.vehicle.cd_tables[table].point_mach(k)
+                });
+                Box::new(move |t, y| {
+                    cached(t, y).map_or_else(|| model.mach(cfg, y), |f| f.mach) - m
+                })
+            }
+            StateEvent::Condition(i) => {
+                let when = self.seq.armed[i].when.clone();
+                Box::new(move |_t, y| {
+                    when.iter()
+                        .map(|c| condition_margin(model, c, y))
+                        .fold(f64::INFINITY, f64::min)
+                })
+            }
+        }
     }
 
     /// Integrate the current phase to the next scheduled action or the first state event.
@@ -418,45 +565,32 @@ impl<'m> Run<'m> {
             .seq
             .next_time()
             .map_or(self.t_max, |t| t.min(self.t_max));
-        let rail_end = model.rail_length_m.max(PAD_RELEASE_M);
-        let rail = |_t: f64, y: &SphericalState| y[spherical::PATH] - rail_end;
-        let apogee = |_t: f64, y: &SphericalState| model.climb_rate_m_s(y);
-        let impact = |_t: f64, y: &SphericalState| model.altitude_m(y);
-        let armed: Vec<Vec<Condition>> = self.seq.armed.iter().map(|a| a.when.clone()).collect();
-        let conditions: Vec<_> = armed
+        let cfg = self.phase_config();
+        let kinds = self.watched(&cfg);
+        // The forces of the latest evaluation: an accepted step's last one is at its end, where
+        // the tracker and the events need them too.
+        let latest: Latest = std::cell::Cell::new(None);
+        let functions: Vec<EventFunction<'_>> = kinds
             .iter()
-            .map(|when| {
-                move |_t: f64, y: &SphericalState| {
-                    when.iter()
-                        .map(|c| condition_margin(model, c, y))
-                        .fold(f64::INFINITY, f64::min)
-                }
-            })
+            .map(|k| self.event_function(*k, &cfg, &latest))
             .collect();
-        let kinds = self.watched();
         let events: Vec<Event<'_, 8>> = kinds
             .iter()
-            .map(|k| match k {
-                StateEvent::RailExit => Event {
-                    g: &rail as &dyn Fn(f64, &SphericalState) -> f64,
-                    direction: Direction::Rising,
-                },
-                StateEvent::Apogee => Event {
-                    g: &apogee,
-                    direction: Direction::Falling,
-                },
-                StateEvent::Impact => Event {
-                    g: &impact,
-                    direction: Direction::Falling,
-                },
-                StateEvent::Condition(i) => Event {
-                    g: &conditions[*i],
-                    direction: Direction::Rising,
+            .zip(&functions)
+            .map(|(k, g)| Event {
+                g: g.as_ref(),
+                direction: match k {
+                    StateEvent::RailExit | StateEvent::Condition(_) => Direction::Rising,
+                    StateEvent::Apogee | StateEvent::Impact => Direction::Falling,
+                    StateEvent::Layer(_) | StateEvent::MachPoint(_) => Direction::Either,
                 },
             })
             .collect();
-        let cfg = self.cfg.clone();
-        let rhs = |t: f64, y: &SphericalState| model.spherical_rhs(&cfg, t, y).0;
+        let rhs = |t: f64, y: &SphericalState| {
+            let (dy, f) = model.spherical_rhs(&cfg, t, y);
+            latest.set(Some((t, *y, dy, f)));
+            dy
+        };
         let ig = &self.problem.integrator;
         if ig.method == Method::Dopri5 {
             self.settings.step_s = self.last_step;
@@ -469,6 +603,7 @@ impl<'m> Run<'m> {
             model,
             cfg: &cfg,
             last: None,
+            latest: &latest,
         };
         let (t, y, stats, settings) = (self.t, self.y, &mut self.stats, &self.settings);
         let outcome = match ig.method {
@@ -487,6 +622,14 @@ impl<'m> Run<'m> {
                 _ => FlightStatus::NonFiniteState,
             }
         })?;
+        // Which way a corner was crossed: its function was below zero at the phase's start.
+        self.crossed = outcome.event.and_then(|i| match kinds[i] {
+            k @ (StateEvent::Layer(_) | StateEvent::MachPoint(_)) => {
+                Some((k, functions[i](self.t, &self.y) < 0.0))
+            }
+            _ => None,
+        });
+        self.crossed_table = cfg.cd_piece.map(|(table, _)| table);
         self.t = outcome.t;
         self.y = outcome.y;
         self.last_step = outcome.last_step_s;
@@ -530,6 +673,7 @@ impl<'m> Run<'m> {
                     _ => FlightStatus::PrematureImpact,
                 })
             }
+            StateEvent::Layer(_) | StateEvent::MachPoint(_) => None,
             StateEvent::Condition(i) => {
                 let armed = self.seq.armed.remove(i);
                 if let Err(m) = self.act(armed.action) {

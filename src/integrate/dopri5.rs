@@ -6,8 +6,9 @@
 //! PI controller with beta = 0.04, safety 0.9, factor limits 0.2 and 10, initial step `hinit`) and
 //! §II.6 (the continuous extension of order 4, `contd5` of dopri5.f).
 //!
-//! Error norm: err = sqrt(mean((e_i / (atol_i + rtol max(|y0_i|, |y1_i|)))^2)); a step is accepted
-//! when err <= 1.
+//! Error norm: err = sqrt(mean((e_i / (atol_i + rtol w_i max(|y0_i - o_i|, |y1_i - o_i|)))^2)),
+//! with per-component offsets o_i and relative weights w_i (see [`super::Settings`]); a step is
+//! accepted when err <= 1.
 
 use super::events::event_values;
 use super::events::{first_crossing, Event};
@@ -102,7 +103,7 @@ fn error_norm<const N: usize>(
     let mut sum = 0.0;
     for i in 0..N {
         let o = s.offset[i];
-        let sk = s.atol[i] + s.rtol * (y0[i] - o).abs().max((y1[i] - o).abs());
+        let sk = s.atol[i] + s.rtol * s.relative[i] * (y0[i] - o).abs().max((y1[i] - o).abs());
         let q = err[i] / sk;
         sum += q * q;
     }
@@ -122,7 +123,7 @@ fn initial_step<const N: usize, F>(
 where
     F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {
-    let scale = |i: usize| s.atol[i] + s.rtol * (y0[i] - s.offset[i]).abs();
+    let scale = |i: usize| s.atol[i] + s.rtol * s.relative[i] * (y0[i] - s.offset[i]).abs();
     let mut dnf = 0.0;
     let mut dny = 0.0;
     for i in 0..N {
@@ -174,6 +175,10 @@ where
     const FAC_MAX: f64 = 10.0;
     const BETA: f64 = 0.04;
     const EXPO: f64 = 0.2 - BETA * 0.75;
+    // After Hairer's initial-step estimate, which is conservative by design (on the Aerobee's
+    // launch its first step errs by 6e-12 of the tolerance), the first accepted step may grow by
+    // up to this factor rather than FAC_MAX.
+    const FIRST_FAC_MAX: f64 = 100.0;
 
     let mut t = t0;
     let mut y = y0;
@@ -199,6 +204,7 @@ where
         initial_step(f, t, &y, &k1, dir, settings, stats)
     };
     let mut fac_old = 1e-4_f64;
+    let mut from_estimate = settings.step_s <= 0.0;
     let mut last_rejected = false;
     let mut n_steps = 0usize;
     loop {
@@ -295,7 +301,13 @@ where
                 });
             }
             let fac11 = err.powf(EXPO);
-            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let growth = if from_estimate {
+                FIRST_FAC_MAX
+            } else {
+                FAC_MAX
+            };
+            from_estimate = false;
+            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / growth, 1.0 / FAC_MIN);
             let mut h_new = h / fac;
             if last_rejected {
                 h_new = h_new.min(h);

@@ -67,9 +67,12 @@ pub struct Settings<const N: usize> {
     /// Absolute tolerance per component (Dormand-Prince).
     pub atol: SVector<f64, N>,
     /// Subtracted from each component before the relative tolerance applies: the error of
-    /// component i is measured against atol_i + rtol max(|y0_i - o_i|, |y1_i - o_i|). The flight
-    /// sets o_r = Re, so that the radius is held to rtol times the altitude, not the radius.
+    /// component i is measured against atol_i + rtol w_i max(|y0_i - o_i|, |y1_i - o_i|). The
+    /// flight sets o_r = Re, so that the radius is held to rtol times the altitude, not the radius.
     pub offset: SVector<f64, N>,
+    /// Weight of the relative part per component (1: the usual mixed test; 0: absolute only, for
+    /// components such as angles whose size says nothing about the accuracy wanted).
+    pub relative: SVector<f64, N>,
     /// Step size: the fixed step for RK4, the first trial step for Dormand-Prince (0: automatic).
     pub step_s: f64,
     /// Largest step, s.
