@@ -48,10 +48,9 @@ fn gradient(c: &mut Criterion) {
                             &scaling,
                             black_box(&z),
                             &at,
-                            &[1e-3],
+                            &[1e-4],
                             Scheme::Central,
                         )
-                        .expect("gradient")
                     })
                 })
             },
@@ -115,7 +114,8 @@ fn leo_cubesat(c: &mut Criterion) {
 fn pareto_sweep(c: &mut Criterion) {
     use ascent::pareto::{self, SweepSpec};
     let (v, spec) = load("problems/leo_cubesat.json");
-    let sweep = SweepSpec::parse("launch.elevation_deg=70:88:30").expect("sweep");
+    // The file's own sweep: launch elevation 70 to 85 deg, 16 points.
+    let sweep: SweepSpec = serde_json::from_value(v["pareto"].clone()).expect("sweep");
     let mut g = c.benchmark_group("pareto");
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(100));
@@ -142,5 +142,38 @@ fn pareto_sweep(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, gradient, reconstruction, leo_cubesat, pareto_sweep);
+/// What one optimiser evaluation costs beyond its flight: the design written into the problem,
+/// typed and validated, flown, summarised and read, against the bare flight of the same problem.
+fn evaluation_overhead(c: &mut Criterion) {
+    let (v, spec) = load("problems/leo_cubesat.json");
+    let design = DesignProblem::new(v.clone(), ascent::problem::Source::named("leo"), &spec)
+        .expect("design");
+    let x = design.file_values();
+    let (problem, _) = design.problem_at(&x).expect("problem");
+    // As the optimiser flies it: no trajectory kept, stopped at insertion (nothing read needs
+    // the coast).
+    let options = ascent::flight::FlyOptions {
+        record: false,
+        coast: false,
+        ..Default::default()
+    };
+    let mut g = c.benchmark_group("evaluation");
+    g.measurement_time(Duration::from_secs(8));
+    g.bench_function("leo_cubesat flight alone", |b| {
+        b.iter(|| ascent::flight::fly_with(black_box(&problem), &options).expect("flies"))
+    });
+    g.bench_function("leo_cubesat optimiser evaluation", |b| {
+        b.iter(|| design.evaluate(black_box(&x)).expect("evaluates"))
+    });
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    gradient,
+    evaluation_overhead,
+    reconstruction,
+    leo_cubesat,
+    pareto_sweep
+);
 criterion_main!(benches);

@@ -236,6 +236,22 @@ pub fn simulate(
         .map_err(|e| CommandError::Input(format!("{}: {e}", file.display())))?;
     let sha = problem_sha256(&value);
     let (outputs, s) = flight_outputs(&problem.name, &flight, &sha, "")?;
+    // One schema for every command: the optimiser's quantities must name what a flight gives.
+    if let Some(spec) = &problem.optimise {
+        let source = Source::file(file);
+        let invalid = |issues| {
+            CommandError::from(ProblemError::Invalid {
+                file: file.display().to_string(),
+                issues,
+            })
+        };
+        let design = crate::optimise::design::DesignProblem::new(value.clone(), source, spec)
+            .map_err(invalid)?;
+        let missing = design.check_quantities(&s, &value);
+        if !missing.is_empty() {
+            return Err(invalid(missing));
+        }
+    }
     let dir = out_dir.map_or_else(|| default_out_dir(file), Path::to_path_buf);
     outputs
         .commit(&dir)
@@ -263,18 +279,16 @@ pub struct OptimiseArgs {
     pub sets: Vec<String>,
 }
 
-/// The problem's `optimise` section, typed.
+/// The problem's `optimise` section (typed and checked when the problem was read).
 fn optimise_spec(
     name: &str,
-    value: &serde_json::Value,
+    problem: &crate::problem::Problem,
 ) -> Result<crate::optimise::spec::OptimiseSpec, CommandError> {
-    let section = value.get("optimise").ok_or_else(|| {
+    problem.optimise.clone().ok_or_else(|| {
         CommandError::Input(format!(
             "{name}: `optimise`: missing; allowed: an object with variables, objective and constraints (docs/problem-format.md)"
         ))
-    })?;
-    serde_path_to_error::deserialize(section)
-        .map_err(|e| CommandError::Input(format!("{name}: `optimise.{}`: {}", e.path(), e.inner())))
+    })
 }
 
 /// A rayon pool of `threads` threads (default: one per core).
@@ -304,7 +318,7 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
     let (problem, value) = problem::load_from(&source, file, &overrides)?;
-    let spec = optimise_spec(&name, &value)?;
+    let spec = optimise_spec(&name, &problem)?;
     let pool = thread_pool(args.threads)?;
     let invalid = |issues| {
         CommandError::from(ProblemError::Invalid {
@@ -317,7 +331,7 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     let start = design.file_values();
     let (flight0, summary0, v0) = design
         .fly(&start, 1.0, false)
-        .ok_or_else(|| CommandError::Input(format!("{name}: the file's design cannot be flown")))?;
+        .map_err(|e| CommandError::Input(format!("{name}: the file's design: {e}")))?;
     let missing = design.check_quantities(&summary0, &v0);
     if !missing.is_empty() {
         return Err(invalid(missing));
@@ -333,6 +347,14 @@ pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), Comma
     );
     let mut design = design.with_progress(bar.clone());
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+    // The signal a script (or a test) can wait for: the work has begun, Ctrl-C now keeps it.
+    bar.suspend(|| {
+        eprintln!(
+            "{name}: optimising {} variables under {} constraints (up to {budget} flights); Ctrl-C stops and keeps the best point",
+            spec.variables.len(),
+            spec.constraints.len()
+        )
+    });
     let started = std::time::Instant::now();
     let mut outcome =
         pool.install(|| run::run(&mut design, &spec, method, seed, budget, Some(&INTERRUPTED)));
@@ -471,38 +493,31 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     let name = file.display().to_string();
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
-    let (_, value) = problem::load_from(&source, file, &overrides)?;
-    let spec = optimise_spec(&name, &value)?;
-    let sweep = match (&args.sweep, value.get("pareto")) {
-        (Some(s), _) => SweepSpec::parse(s).map_err(CommandError::Input)?,
-        (None, Some(p)) => serde_path_to_error::deserialize(p).map_err(|e| {
-            CommandError::Input(format!("{name}: `pareto.{}`: {}", e.path(), e.inner()))
-        })?,
-        (None, None) => {
-            return Err(CommandError::Input(format!(
-                "{name}: no sweep: give --sweep PATH=FROM:TO:COUNT or a `pareto` section"
-            )))
-        }
-    };
+    let (typed, value) = problem::load_from(&source, file, &overrides)?;
+    let spec = optimise_spec(&name, &typed)?;
     let invalid = |issues| {
         CommandError::from(ProblemError::Invalid {
             file: name.clone(),
             issues,
         })
     };
-    let issues = sweep.check(&value);
-    if !issues.is_empty() {
-        return Err(invalid(issues));
-    }
-    // The design must be valid at both ends of the sweep.
-    for v in [sweep.from, sweep.to] {
-        let mut at = value.clone();
-        let _ = problem::paths::set_number(&mut at, &sweep.path, v);
-        let typed = source.problem(&at)?;
-        if let Some(issue) = problem::variation::check(&typed, &sweep.path, "pareto.path") {
-            return Err(invalid(vec![issue]));
+    let sweep = match (&args.sweep, &typed.pareto) {
+        (Some(s), _) => {
+            let sweep = SweepSpec::parse(s).map_err(CommandError::Input)?;
+            let retype = |v: &serde_json::Value| source.physical_issues(v);
+            let issues = problem::study::check_sweep(&sweep, &value, &typed, &retype, "--sweep");
+            if !issues.is_empty() {
+                return Err(invalid(issues));
+            }
+            sweep
         }
-    }
+        (None, Some(p)) => p.clone(),
+        (None, None) => {
+            return Err(CommandError::Input(format!(
+                "{name}: no sweep: give --sweep PATH=FROM:TO:COUNT or a `pareto` section"
+            )))
+        }
+    };
     crate::optimise::design::DesignProblem::new(value.clone(), source.clone(), &spec)
         .map_err(invalid)?;
     let pool = thread_pool(args.threads)?;
@@ -512,6 +527,12 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     );
     let started = std::time::Instant::now();
     let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+    bar.suspend(|| {
+        eprintln!(
+            "{name}: sweeping {} over {} points from {} to {}; Ctrl-C stops and keeps the points done",
+            sweep.path, sweep.count, sweep.from, sweep.to
+        )
+    });
     let points = pool
         .install(|| {
             pareto::sweep(
@@ -546,7 +567,7 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
             "status",
             "verified",
             "non_dominated",
-            "restarted",
+            "start",
             "evaluations",
         ]
         .map(String::from),
@@ -574,7 +595,7 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
             o.status.clone(),
             o.verified.to_string(),
             p.non_dominated.to_string(),
-            p.restarted.to_string(),
+            p.start.clone(),
             o.evaluations.to_string(),
         ]);
         w.write_record(&row).map_err(|e| enc(&e))?;

@@ -3,7 +3,9 @@
 //!
 //! The sweep is flown as two warm-started chains, one from each end toward the middle, run in
 //! parallel: each point starts the SQP from its neighbour's optimum, and a point whose warm start
-//! does not converge and verify is restarted globally (swarm, then SQP). A point is non-dominated
+//! does not converge and verify is restarted globally (swarm, then SQP). Then a repair pass: a
+//! point that still failed is tried again from each converged neighbour's optimum, outward from
+//! the points that converged, until no more converge. A point is non-dominated
 //! when no other verified point has at least its objective and a swept value at least as good (the
 //! preferred direction is given: for a launch elevation, higher is usually preferred, since the
 //! impact points move closer), one of the two strictly.
@@ -11,106 +13,11 @@
 use crate::optimise::design::DesignProblem;
 use crate::optimise::run::{self, Optimum};
 use crate::optimise::spec::{MethodChoice, OptimiseSpec};
+pub use crate::problem::study::{Prefer, SweepSpec};
 use crate::problem::{paths, Issue, Source};
-use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-
-/// The sweep, from `--sweep PATH=FROM:TO:COUNT` or the problem's `pareto` section.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SweepSpec {
-    /// Dotted path of the swept number.
-    pub path: String,
-    /// First value.
-    pub from: f64,
-    /// Last value.
-    pub to: f64,
-    /// Number of points (2 or more).
-    pub count: usize,
-    /// Which end of the swept range is preferred in the trade: `high` (default) or `low`.
-    #[serde(default)]
-    pub prefer: Prefer,
-}
-
-/// The preferred direction of the swept value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum Prefer {
-    /// Higher values are better.
-    #[default]
-    High,
-    /// Lower values are better.
-    Low,
-}
-
-impl SweepSpec {
-    /// Parse `PATH=FROM:TO:COUNT`.
-    pub fn parse(text: &str) -> Result<Self, String> {
-        let bad = || {
-            format!(
-                "--sweep `{text}`: allowed: PATH=FROM:TO:COUNT, e.g. launch.elevation_deg=60:89:30"
-            )
-        };
-        let (path, range) = text.split_once('=').ok_or_else(bad)?;
-        let parts: Vec<&str> = range.split(':').collect();
-        if parts.len() != 3 || path.trim().is_empty() {
-            return Err(bad());
-        }
-        let from: f64 = parts[0].trim().parse().map_err(|_| bad())?;
-        let to: f64 = parts[1].trim().parse().map_err(|_| bad())?;
-        let count: usize = parts[2].trim().parse().map_err(|_| bad())?;
-        Ok(SweepSpec {
-            path: path.trim().to_string(),
-            from,
-            to,
-            count,
-            prefer: Prefer::High,
-        })
-    }
-
-    /// The swept values.
-    pub fn values(&self) -> Vec<f64> {
-        let n = self.count.max(1);
-        (0..n)
-            .map(|i| {
-                if n == 1 {
-                    self.from
-                } else {
-                    self.from + (self.to - self.from) * i as f64 / (n - 1) as f64
-                }
-            })
-            .collect()
-    }
-
-    /// Range and consistency checks against the problem.
-    pub fn check(&self, problem: &Value) -> Vec<Issue> {
-        let mut issues = Vec::new();
-        if let Err(e) = paths::get_number(problem, &self.path) {
-            issues.push(Issue {
-                path: "pareto.path".into(),
-                found: format!("\"{}\"", self.path),
-                allowed: format!("allowed: a path to a number ({e})"),
-            });
-        }
-        if !(self.from.is_finite() && self.to.is_finite() && self.from != self.to) {
-            issues.push(Issue {
-                path: "pareto.from".into(),
-                found: format!("{} to {}", self.from, self.to),
-                allowed: "allowed: two different finite values".into(),
-            });
-        }
-        if !(2..=1000).contains(&self.count) {
-            issues.push(Issue {
-                path: "pareto.count".into(),
-                found: self.count.to_string(),
-                allowed: "allowed: 2 to 1,000 points".into(),
-            });
-        }
-        issues
-    }
-}
 
 /// One point of the sweep.
 #[derive(Debug, Clone)]
@@ -119,8 +26,9 @@ pub struct Point {
     pub value: f64,
     /// The optimisation's record.
     pub optimum: Optimum,
-    /// Whether a global restart was needed.
-    pub restarted: bool,
+    /// How its optimum was started: `global` (swarm, then SQP), `warm from V` (the neighbour at
+    /// swept value V), `global after warm from V`, or `repaired from V` (the repair pass).
+    pub start: String,
     /// On the non-dominated front.
     pub non_dominated: bool,
 }
@@ -133,14 +41,26 @@ impl Point {
     }
 }
 
+/// The design variables of a point's optimum, in the order of `spec`.
+fn design_of(spec: &OptimiseSpec, p: &Point) -> Vec<f64> {
+    spec.variables
+        .iter()
+        .map(|v| p.optimum.design.get(&v.path).copied().unwrap_or(f64::NAN))
+        .collect()
+}
+
+/// Optimise one point: from `warm` (the neighbour's swept value and optimum) by SQP, and globally
+/// if that fails (unless `warm_only`); or globally when there is no warm start.
+#[allow(clippy::too_many_arguments)]
 fn optimise_point(
     base: &Value,
     source: &Arc<Source>,
     spec: &OptimiseSpec,
-    warm: Option<&[f64]>,
+    warm: Option<(f64, &[f64])>,
+    warm_only: bool,
     sweep: &SweepSpec,
     value: f64,
-    stop: Option<&AtomicBool>,
+    stop: Option<&'static AtomicBool>,
 ) -> Result<Point, Vec<Issue>> {
     let mut v = base.clone();
     paths::set_number(&mut v, &sweep.path, value).map_err(|e| {
@@ -161,23 +81,28 @@ fn optimise_point(
         Ok(run::run(&mut design, &s, method, s.seed, s.max_evaluations, stop).optimum)
     };
     let mut optimum = match warm {
-        Some(x) => attempt(MethodChoice::Sqp, Some(x))?,
+        Some((_, x)) => attempt(MethodChoice::Sqp, Some(x))?,
         None => attempt(MethodChoice::Auto, None)?,
     };
-    let mut restarted = false;
+    let mut start = match warm {
+        Some((from, _)) => format!("warm from {from}"),
+        None => "global".to_string(),
+    };
     let converged = |o: &Optimum| o.verified && o.status == "converged";
     let interrupted = stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    if warm.is_some() && !converged(&optimum) && !interrupted {
-        restarted = true;
-        let global = attempt(MethodChoice::Auto, None)?;
-        if converged(&global) || !converged(&optimum) {
-            optimum = global;
+    if let (Some((from, _)), false, false) = (warm, converged(&optimum), interrupted) {
+        if !warm_only {
+            let global = attempt(MethodChoice::Auto, None)?;
+            if converged(&global) {
+                optimum = global;
+                start = format!("global after warm from {from}");
+            }
         }
     }
     Ok(Point {
         value,
         optimum,
-        restarted,
+        start,
         non_dominated: false,
     })
 }
@@ -189,24 +114,23 @@ fn chain(
     sweep: &SweepSpec,
     values: &[f64],
     tick: &(dyn Fn() + Sync),
-    stop: Option<&AtomicBool>,
+    stop: Option<&'static AtomicBool>,
 ) -> Result<Vec<Point>, Vec<Issue>> {
     let mut out: Vec<Point> = Vec::with_capacity(values.len());
     for &value in values {
         if stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             break;
         }
-        let warm: Option<Vec<f64>> = out.last().filter(|p| p.ok()).map(|p| {
-            spec.variables
-                .iter()
-                .map(|v| p.optimum.design.get(&v.path).copied().unwrap_or(f64::NAN))
-                .collect()
-        });
+        let warm: Option<(f64, Vec<f64>)> = out
+            .last()
+            .filter(|p| p.ok())
+            .map(|p| (p.value, design_of(spec, p)));
         out.push(optimise_point(
             base,
             source,
             spec,
-            warm.as_deref(),
+            warm.as_ref().map(|(v, x)| (*v, x.as_slice())),
+            false,
             sweep,
             value,
             stop,
@@ -225,7 +149,7 @@ pub fn sweep(
     spec: &OptimiseSpec,
     sweep: &SweepSpec,
     tick: &(dyn Fn() + Sync),
-    stop: Option<&AtomicBool>,
+    stop: Option<&'static AtomicBool>,
 ) -> Result<Vec<Point>, Vec<Issue>> {
     let mut spec = spec.clone();
     spec.variables.retain(|v| v.path != sweep.path);
@@ -246,8 +170,61 @@ pub fn sweep(
     );
     let mut points = a?;
     points.extend(b?.into_iter().rev());
+    repair(base, source, &spec, sweep, &mut points, stop)?;
     mark_front(&mut points, sweep.prefer);
     Ok(points)
+}
+
+/// The repair pass: each failed point next to a converged one is tried again by SQP from that
+/// neighbour's optimum (both neighbours in turn, the lower swept value first), until a pass
+/// converges no more points. Deterministic: the points are visited in index order.
+fn repair(
+    base: &Value,
+    source: &Arc<Source>,
+    spec: &OptimiseSpec,
+    sweep: &SweepSpec,
+    points: &mut [Point],
+    stop: Option<&'static AtomicBool>,
+) -> Result<(), Vec<Issue>> {
+    let mut tried = std::collections::BTreeSet::new();
+    loop {
+        let mut changed = false;
+        for i in 0..points.len() {
+            let interrupted = stop.is_some_and(|s| s.load(Ordering::Relaxed));
+            if interrupted || points[i].ok() {
+                continue;
+            }
+            for j in [i.wrapping_sub(1), i + 1] {
+                let Some(nb) = points.get(j).filter(|p| p.ok()) else {
+                    continue;
+                };
+                if !tried.insert((i, j)) {
+                    continue;
+                }
+                let (from, x) = (nb.value, design_of(spec, nb));
+                let value = points[i].value;
+                let mut p = optimise_point(
+                    base,
+                    source,
+                    spec,
+                    Some((from, &x)),
+                    true,
+                    sweep,
+                    value,
+                    stop,
+                )?;
+                if p.ok() {
+                    p.start = format!("repaired from {from}");
+                    points[i] = p;
+                    changed = true;
+                    break;
+                }
+            }
+        }
+        if !changed {
+            return Ok(());
+        }
+    }
 }
 
 /// Mark the non-dominated verified points.

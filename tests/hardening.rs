@@ -71,15 +71,22 @@ proptest! {
 fn ctrl_c_stops_an_optimisation_with_its_best_point() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("int");
-    let child = spawn_quiet(&[
-        "optimise",
-        "problems/leo_cubesat.json",
-        "--out",
-        out.to_str().expect("p"),
-        "--threads",
-        "1",
-    ]);
-    std::thread::sleep(std::time::Duration::from_millis(600));
+    // A swarm of 2,000 generations (32,000 flights, tens of seconds): the interrupt lands in it.
+    let child = spawn_started(
+        &[
+            "optimise",
+            "problems/leo_cubesat.json",
+            "--out",
+            out.to_str().expect("p"),
+            "--threads",
+            "1",
+            "--set",
+            "optimise.swarm.iterations=2000",
+            "--max-evaluations",
+            "100000",
+        ],
+        "Ctrl-C stops",
+    );
     let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "exit status {status:?}");
     let opt: Value =
@@ -107,13 +114,15 @@ fn a_killed_run_leaves_the_previous_results_intact() {
         0,
     );
     let before = std::fs::read(out.join("summary.json")).expect("summary");
-    let mut child = spawn_quiet(&[
-        "optimise",
-        "problems/leo_cubesat.json",
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    std::thread::sleep(std::time::Duration::from_millis(300));
+    let mut child = spawn_started(
+        &[
+            "optimise",
+            "problems/leo_cubesat.json",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        "Ctrl-C stops",
+    );
     child.kill().expect("killed");
     let _ = child.wait();
     assert_eq!(
@@ -127,15 +136,17 @@ fn a_killed_run_leaves_the_previous_results_intact() {
 fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("p");
-    let child = spawn_quiet(&[
-        "pareto",
-        "problems/leo_cubesat.json",
-        "--sweep",
-        "launch.elevation_deg=70:88:30",
-        "--out",
-        out.to_str().expect("p"),
-    ]);
-    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let child = spawn_started(
+        &[
+            "pareto",
+            "problems/leo_cubesat.json",
+            "--sweep",
+            "launch.elevation_deg=70:88:30",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        "Ctrl-C stops",
+    );
     let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "{status:?}");
     let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");

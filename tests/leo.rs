@@ -3,6 +3,21 @@
 
 mod common;
 use common::*;
+use serde_json::Value;
+
+/// The objective of history.csv's first row (the SQP's start).
+fn read_csv_first_objective(path: &std::path::Path) -> Value {
+    let text = std::fs::read_to_string(path).expect("history");
+    let first = text.lines().nth(1).expect("a row");
+    let f: f64 = first
+        .split(',')
+        .nth(2)
+        .expect("objective")
+        .parse()
+        .expect("number");
+    // Maximised: the optimiser minimised its negative, whose magnitude is the same.
+    Value::from(f)
+}
 
 #[test]
 fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {
@@ -50,6 +65,79 @@ fn leo_cubesat_optimises_to_a_verified_orbit_whose_perigee_holds_for_a_day() {
     for c in opt["constraints"].as_array().expect("constraints") {
         assert_eq!(c["satisfied"], true, "{c}");
     }
+    // Converged means the first-order conditions hold, to a tolerance no looser than the noise
+    // measured at the optimum justifies (three standard deviations of the central difference's
+    // error: 3 eps_L / (sqrt 2 h)), and the reason says so.
+    let kkt = &opt["kkt"];
+    let num = |v: &Value| v.as_f64().expect("number");
+    assert!(
+        num(&kkt["stationarity"]) <= num(&kkt["stationarity_tolerance"]),
+        "{kkt}"
+    );
+    assert!(
+        num(&kkt["max_violation"]) <= num(&kkt["constraint_tolerance"]),
+        "{kkt}"
+    );
+    assert!(
+        num(&kkt["complementarity"]) <= num(&kkt["stationarity_tolerance"]),
+        "{kkt}"
+    );
+    assert!(
+        opt["reason"]
+            .as_str()
+            .expect("reason")
+            .starts_with("the first-order conditions hold"),
+        "{}",
+        opt["reason"]
+    );
+    let noise = &opt["noise"];
+    assert_eq!(noise["at"], "the SQP's last point", "{noise}");
+    let multipliers: Vec<f64> = opt["constraints"]
+        .as_array()
+        .expect("c")
+        .iter()
+        .map(|c| num(&c["multiplier"]))
+        .collect();
+    let sigmas: Vec<f64> = noise["functions"]
+        .as_array()
+        .expect("f")
+        .iter()
+        .map(|f| num(&f["sigma"]))
+        .collect();
+    // eps_L in the scaled objective (scaled by |f| at the SQP's start, at least 1: the
+    // multipliers are reported in kg per constraint scale, so divide by that scale again).
+    let f_scale = num(&read_csv_first_objective(&out.join("history.csv")))
+        .abs()
+        .max(1.0);
+    let eps_l = sigmas[0] / f_scale
+        + multipliers
+            .iter()
+            .zip(&sigmas[1..])
+            .map(|(l, e)| l.abs() / f_scale * e)
+            .sum::<f64>();
+    let h = 1e-4;
+    let justified = 3.0 * eps_l / (2f64.sqrt() * h);
+    let tol = num(&kkt["stationarity_tolerance"]);
+    assert!(
+        (tol / justified.max(1e-6) - 1.0).abs() < 1e-6,
+        "tolerance {tol} against {justified} from the noise"
+    );
+    // The history: one row per iterate, the last the iterations reported, the payload as asked
+    // for (not negated).
+    let history = std::fs::read_to_string(out.join("history.csv")).expect("history");
+    let rows: Vec<&str> = history.lines().skip(1).collect();
+    let last: Vec<&str> = rows.last().expect("rows").split(',').collect();
+    assert_eq!(last[0], opt["iterations"].to_string());
+    assert_eq!(
+        rows.len() as u64,
+        opt["iterations"].as_u64().expect("n") + 1
+    );
+    let last_objective: f64 = last[2].parse().expect("objective");
+    assert!(
+        (last_objective - payload).abs() < 1e-9,
+        "{last_objective} vs {payload}"
+    );
+    assert!(!history.contains("NaN"), "{history}");
     let s = read_json(&out.join("summary.json"));
     let ins = &s["insertion"];
     assert_eq!(ins["in_orbit"], true);

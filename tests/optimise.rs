@@ -46,7 +46,9 @@ fn the_aerobee_reconstruction_fits_the_elevation() {
     assert_eq!(s2["apogee_altitude_m"], s["apogee_altitude_m"]);
     // The history has a row per iteration and the columns asked for.
     let history = std::fs::read_to_string(out.join("history.csv")).expect("history");
-    assert!(history.starts_with("iteration,evaluations,objective,max_violation,step_norm,merit"));
+    assert!(history.starts_with(
+        "iteration,flights,objective,max_violation_scaled,stationarity_scaled,step_unit_box,merit_scaled,trust_radius_unit_box"
+    ));
     assert!(history.lines().count() >= 3);
     for f in ["trajectory.csv", "events.csv"] {
         assert!(out.join(f).exists(), "{f}");
@@ -103,9 +105,7 @@ fn finite_differences_of_the_apogee_are_smooth() {
     let z = scaling.to_z(&[81.0]);
     let at = d.evaluate(&[81.0]).expect("flies");
     let h = spec.sqp.step;
-    let g = differences(&d, &scaling, &z, &at, &[h], Scheme::Central)
-        .expect("gradient")
-        .g[0];
+    let g = differences(&d, &scaling, &z, &at, &[h], Scheme::Central).g[0];
     // Reference: rtol 100 times tighter, Richardson on steps 4h and 2h.
     v["integrator"]["rtol"] = (1e-13).into();
     let fine =

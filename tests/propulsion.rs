@@ -225,7 +225,7 @@ fn a_sweep_of_such_a_burn_time_is_refused_too() {
     );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("pareto.path") && err.contains("would change its Isp"),
+        err.contains("--sweep.path") && err.contains("would change its Isp"),
         "{err}"
     );
 }

@@ -473,7 +473,9 @@ impl<'m> Run<'m> {
             // An altitude inside the band, a millimetre clear of its corners.
             let h = model.altitude_m(&self.y);
             let top = kinks[band] - 1e-3;
-            let bottom = band.checked_sub(1).map_or(f64::NEG_INFINITY, |b| kinks[b] + 1e-3);
+            let bottom = band
+                .checked_sub(1)
+                .map_or(f64::NEG_INFINITY, |b| kinks[b] + 1e-3);
             model.env.atmosphere.layer(h.min(top).max(bottom))
         });
         cfg.cd_piece = None;

@@ -1,15 +1,15 @@
 //! The flight as a nonlinear program: design variables set by dotted path, one flight per
 //! evaluation, the objective and constraints read from its summary.
 
-use super::nlp::{Kind, Nlp, Point};
+use super::nlp::{EvalError, Kind, Nlp, Point};
 use super::spec::{Constraint, Op, OptimiseSpec};
 use crate::flight::summary::{self, Summary};
 use crate::flight::{self, FlyOptions};
-use crate::problem::{paths, variation, Issue, Problem, Source};
+use crate::problem::{paths, study, Issue, Problem, Source};
 use indicatif::ProgressBar;
 use serde_json::Value;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// The objective as the optimisers minimise it.
 #[derive(Debug, Clone)]
@@ -41,6 +41,13 @@ pub struct Measured {
 /// The design problem.
 pub struct DesignProblem {
     base: Value,
+    /// The base without its study sections: what each flight is typed from.
+    flight_base: Value,
+    /// JSON pointers of the variables.
+    pointers: Vec<String>,
+    /// Copies of `flight_base` to write designs into, one per thread at work: a flight's
+    /// problem is typed from one without cloning the tree.
+    scratch: Mutex<Vec<Value>>,
     source: Arc<Source>,
     /// Variable paths.
     pub paths: Vec<String>,
@@ -57,6 +64,9 @@ pub struct DesignProblem {
     coast: bool,
     evaluations: AtomicUsize,
     progress: Option<ProgressBar>,
+    /// Set from outside (Ctrl-C): evaluations then fail at once, so that every stage (a swarm's
+    /// generation, a gradient) ends promptly and the run keeps its best point.
+    stop: Option<&'static AtomicBool>,
 }
 
 /// Does a summary quantity depend on the coast after insertion (the revolution of the in-orbit
@@ -85,166 +95,48 @@ fn quantity_exists(summary: &Value, problem: &Value, name: &str) -> bool {
 }
 
 impl DesignProblem {
-    /// Check the section against the problem and build the program. Every issue is reported.
+    /// Check the section against the problem (the same checks as every command's, in
+    /// [`crate::problem::study::check_optimise`]) and build the program. Every issue is reported.
     pub fn new(base: Value, source: Arc<Source>, spec: &OptimiseSpec) -> Result<Self, Vec<Issue>> {
-        let mut issues = Vec::new();
-        let typed = source.problem(&base).ok();
-        let mut push = |path: String, found: String, allowed: &str| {
-            issues.push(Issue {
-                path,
-                found,
-                allowed: allowed.to_string(),
-            })
-        };
-        if spec.variables.is_empty() {
-            push(
-                "optimise.variables".into(),
-                "an empty list".into(),
-                "allowed: at least one variable",
-            );
-        }
-        for (i, v) in spec.variables.iter().enumerate() {
-            let p = format!("optimise.variables.{i}");
-            if let Err(e) = paths::get_number(&base, &v.path) {
-                push(
-                    format!("{p}.path"),
-                    format!("\"{}\"", v.path),
-                    &format!("allowed: a path to a number ({e})"),
-                );
-            } else if let Some(issue) = typed
-                .as_ref()
-                .and_then(|t| variation::check(t, &v.path, &format!("{p}.path")))
-            {
-                push(issue.path, issue.found, &issue.allowed);
-            }
-            if !(v.lower.is_finite() && v.upper.is_finite() && v.lower < v.upper) {
-                push(
-                    format!("{p}.lower"),
-                    format!("{} to {}", v.lower, v.upper),
-                    "allowed: finite bounds with lower < upper",
-                );
-            }
-            if let Some(x0) = v.initial {
-                if !(x0 >= v.lower && x0 <= v.upper) {
-                    push(
-                        format!("{p}.initial"),
-                        x0.to_string(),
-                        "allowed: a value within the bounds",
-                    );
-                }
-            }
-            if let Some(s) = v.scale {
-                if !(s.is_finite() && s > 0.0) {
-                    push(format!("{p}.scale"), s.to_string(), "allowed: above 0");
-                }
-            }
+        let typed = source.problem(&base).map_err(|e| match e {
+            crate::problem::ProblemError::Invalid { issues, .. } => issues,
+            other => vec![Issue {
+                path: "(top level)".into(),
+                found: String::new(),
+                allowed: other.to_string(),
+            }],
+        })?;
+        let retype = |v: &Value| source.physical_issues(v);
+        let issues = study::check_optimise(spec, &base, &typed, &retype);
+        if !issues.is_empty() {
+            return Err(issues);
         }
         let goal = match (
             &spec.objective.minimise,
             &spec.objective.maximise,
             &spec.objective.fit,
         ) {
-            (Some(q), None, None) => Goal::Quantity {
+            (Some(q), _, _) => Goal::Quantity {
                 name: q.clone(),
                 sign: 1.0,
             },
-            (None, Some(q), None) => Goal::Quantity {
+            (None, Some(q), _) => Goal::Quantity {
                 name: q.clone(),
                 sign: -1.0,
             },
-            (None, None, Some(terms)) if !terms.is_empty() => {
-                for (i, t) in terms.iter().enumerate() {
-                    if !(t.sigma.is_finite() && t.sigma > 0.0) {
-                        push(
-                            format!("optimise.objective.fit.{i}.sigma"),
-                            t.sigma.to_string(),
-                            "allowed: above 0",
-                        );
-                    }
-                    if !t.target.is_finite() {
-                        push(
-                            format!("optimise.objective.fit.{i}.target"),
-                            t.target.to_string(),
-                            "allowed: a finite number",
-                        );
-                    }
-                }
-                Goal::Fit(
-                    terms
-                        .iter()
-                        .map(|t| (t.quantity.clone(), t.target, t.sigma))
-                        .collect(),
-                )
-            }
-            _ => {
-                push(
-                    "optimise.objective".into(),
-                    "not exactly one of minimise, maximise and fit".into(),
-                    "allowed: {\"maximise\": \"vehicle.payload_mass_kg\"}, {\"minimise\": ...} or {\"fit\": [...]}",
-                );
-                Goal::Fit(Vec::new())
-            }
+            (None, None, terms) => Goal::Fit(
+                terms
+                    .iter()
+                    .flatten()
+                    .map(|t| (t.quantity.clone(), t.target, t.sigma))
+                    .collect(),
+            ),
         };
-        let mut scales = Vec::new();
-        for (i, c) in spec.constraints.iter().enumerate() {
-            let s = c
-                .scale
-                .unwrap_or(if c.value != 0.0 { c.value.abs() } else { 1.0 });
-            if !(s.is_finite() && s > 0.0 && c.value.is_finite()) {
-                push(
-                    format!("optimise.constraints.{i}"),
-                    format!("value {} scale {s}", c.value),
-                    "allowed: a finite value and a scale above 0",
-                );
-            }
-            scales.push(s);
-        }
-        if spec.max_evaluations < 4 {
-            push(
-                "optimise.max_evaluations".into(),
-                spec.max_evaluations.to_string(),
-                "allowed: 4 or more",
-            );
-        }
-        if !(spec.verify_tolerance.is_finite() && spec.verify_tolerance > 0.0) {
-            push(
-                "optimise.verify_tolerance".into(),
-                spec.verify_tolerance.to_string(),
-                "allowed: above 0",
-            );
-        }
-        let s = &spec.sqp;
-        if !(s.step > 0.0 && s.step < 0.1) {
-            push(
-                "optimise.sqp.step".into(),
-                s.step.to_string(),
-                "allowed: above 0 and below 0.1",
-            );
-        }
-        if !(s.tolerance > 0.0 && s.constraint_tolerance > 0.0) {
-            push(
-                "optimise.sqp.tolerance".into(),
-                format!("{} / {}", s.tolerance, s.constraint_tolerance),
-                "allowed: above 0",
-            );
-        }
-        if !(s.trust_radius > 0.0 && s.trust_radius <= 1.0) {
-            push(
-                "optimise.sqp.trust_radius".into(),
-                s.trust_radius.to_string(),
-                "allowed: above 0, at most 1",
-            );
-        }
-        if spec.swarm.particles < 2 || spec.swarm.particles > 10_000 {
-            push(
-                "optimise.swarm.particles".into(),
-                spec.swarm.particles.to_string(),
-                "allowed: 2 to 10,000",
-            );
-        }
-        if !issues.is_empty() {
-            return Err(issues);
-        }
+        let scales = spec
+            .constraints
+            .iter()
+            .map(|c| c.scale_or_default())
+            .collect();
         let kinds = spec
             .constraints
             .iter()
@@ -260,7 +152,20 @@ impl DesignProblem {
             Goal::Quantity { name, .. } => needs_coast(name),
             Goal::Fit(terms) => terms.iter().any(|(q, _, _)| needs_coast(q)),
         } || spec.constraints.iter().any(|c| needs_coast(&c.quantity));
+        let mut flight_base = base.clone();
+        if let Some(o) = flight_base.as_object_mut() {
+            o.remove("optimise");
+            o.remove("pareto");
+        }
+        let pointers = spec
+            .variables
+            .iter()
+            .map(|v| v.path.split('.').map(|s| format!("/{s}")).collect())
+            .collect();
         Ok(DesignProblem {
+            flight_base,
+            pointers,
+            scratch: Mutex::new(Vec::new()),
             base,
             source,
             paths: spec.variables.iter().map(|v| v.path.clone()).collect(),
@@ -274,6 +179,7 @@ impl DesignProblem {
             coast,
             evaluations: AtomicUsize::new(0),
             progress: None,
+            stop: None,
         })
     }
 
@@ -281,6 +187,11 @@ impl DesignProblem {
     pub fn with_progress(mut self, bar: ProgressBar) -> Self {
         self.progress = Some(bar);
         self
+    }
+
+    /// Make evaluations fail at once when `stop` is set.
+    pub fn set_stop(&mut self, stop: Option<&'static AtomicBool>) {
+        self.stop = stop;
     }
 
     /// Flights flown so far.
@@ -297,11 +208,76 @@ impl DesignProblem {
         Ok(v)
     }
 
-    /// The typed, validated problem at design `x`.
+    /// The typed, validated problem at design `x` (with its study sections, as written out).
     pub fn problem_at(&self, x: &[f64]) -> Result<(Problem, Value), String> {
         let v = self.value_at(x).map_err(|e| e.to_string())?;
         let p = self.source.problem(&v).map_err(|e| e.to_string())?;
         Ok((p, v))
+    }
+
+    /// Call `f` on the problem tree a flight of design `x` is typed from: the base without its
+    /// study sections (a flight does not read them), the design written into a scratch copy
+    /// (the paths were checked to name numbers) that is kept for the next design, so that no
+    /// evaluation clones the tree.
+    fn with_design<R>(
+        &self,
+        x: &[f64],
+        f: impl FnOnce(&Value) -> Result<R, EvalError>,
+    ) -> Result<R, EvalError> {
+        let mut v = self
+            .scratch
+            .lock()
+            .ok()
+            .and_then(|mut pool| pool.pop())
+            .unwrap_or_else(|| self.flight_base.clone());
+        let mut written = Ok(());
+        for ((pointer, path), &xi) in self.pointers.iter().zip(&self.paths).zip(x) {
+            match (paths::json_number(xi), v.pointer_mut(pointer)) {
+                (Some(n), Some(slot)) => *slot = Value::Number(n),
+                _ => {
+                    written = Err(EvalError(format!(
+                        "the design {} cannot be written: {path} = {xi}",
+                        self.describe(x)
+                    )));
+                    break;
+                }
+            }
+        }
+        let out = written.and_then(|()| f(&v));
+        if let Ok(mut pool) = self.scratch.lock() {
+            pool.push(v);
+        }
+        out
+    }
+
+    /// Type, fly and summarise the problem tree `v` of design `x`.
+    fn fly_value(
+        &self,
+        v: &Value,
+        x: &[f64],
+        tolerance_factor: f64,
+        record: bool,
+    ) -> Result<(flight::Flight, Summary), EvalError> {
+        let p = self.source.problem(v).map_err(|e| {
+            EvalError(format!(
+                "the design {} is not a valid problem: {e}",
+                self.describe(x)
+            ))
+        })?;
+        let options = FlyOptions {
+            record,
+            tolerance_factor,
+            coast: self.coast || record,
+            ..Default::default()
+        };
+        let f = flight::fly_with(&p, &options).map_err(|e| {
+            EvalError(format!(
+                "the design {} cannot be flown: {e}",
+                self.describe(x)
+            ))
+        })?;
+        let s = summary::summarise(&p.name, &f, "");
+        Ok((f, s))
     }
 
     /// The design's values in the file (the start).
@@ -312,46 +288,66 @@ impl DesignProblem {
             .collect()
     }
 
-    /// Fly design `x` at `tolerance_factor` times the file's tolerance and summarise it.
+    /// Fly design `x` at `tolerance_factor` times the file's tolerance and summarise it; the
+    /// problem tree as flown (without the study sections) comes with it.
     pub fn fly(
         &self,
         x: &[f64],
         tolerance_factor: f64,
         record: bool,
-    ) -> Option<(flight::Flight, Summary, Value)> {
-        let (p, v) = self.problem_at(x).ok()?;
-        let options = FlyOptions {
-            record,
-            tolerance_factor,
-            coast: self.coast || record,
-            ..Default::default()
-        };
-        let f = flight::fly_with(&p, &options).ok()?;
-        let s = summary::summarise(&p.name, &f, "");
-        Some((f, s, v))
+    ) -> Result<(flight::Flight, Summary, Value), EvalError> {
+        self.with_design(x, |v| {
+            let (f, s) = self.fly_value(v, x, tolerance_factor, record)?;
+            Ok((f, s, v.clone()))
+        })
     }
 
-    /// Objective and constraints of a flown design; `None` if the flight failed or a quantity is
-    /// missing (null).
+    /// A design in words: `path = value` for each variable.
+    pub fn describe(&self, x: &[f64]) -> String {
+        self.paths
+            .iter()
+            .zip(x)
+            .map(|(p, v)| format!("{p} = {v}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Objective and constraints of a flown design; an error if the flight failed or a quantity
+    /// is missing (null) in it.
     pub fn measure(
         &self,
         flight: &flight::Flight,
         s: &Summary,
         problem: &Value,
-    ) -> Option<Measured> {
+    ) -> Result<Measured, EvalError> {
         if !flight.status.is_success() {
-            return None;
+            return Err(EvalError(format!(
+                "the flight ended {}{}",
+                flight.status.as_str(),
+                flight
+                    .message
+                    .as_ref()
+                    .map_or(String::new(), |m| format!(": {m}"))
+            )));
         }
-        let sv = serde_json::to_value(s).ok()?;
+        let sv = serde_json::to_value(s)
+            .map_err(|e| EvalError(format!("cannot read the flight's summary: {e}")))?;
+        let read = |name: &str| {
+            quantity(&sv, problem, name).ok_or_else(|| {
+                EvalError(format!(
+                    "the flight gives no value of {name} (it did not happen)"
+                ))
+            })
+        };
         let (objective, objective_value) = match &self.goal {
             Goal::Quantity { name, sign } => {
-                let q = quantity(&sv, problem, name)?;
+                let q = read(name)?;
                 (sign * q, q)
             }
             Goal::Fit(terms) => {
                 let mut sum = 0.0;
                 for (q, target, sigma) in terms {
-                    let r = (quantity(&sv, problem, q)? - target) / sigma;
+                    let r = (read(q)? - target) / sigma;
                     sum += r * r;
                 }
                 (sum, sum)
@@ -360,14 +356,14 @@ impl DesignProblem {
         let mut values = Vec::with_capacity(self.constraints.len());
         let mut scaled = Vec::with_capacity(self.constraints.len());
         for (c, s) in self.constraints.iter().zip(&self.scales) {
-            let q = quantity(&sv, problem, &c.quantity)?;
+            let q = read(&c.quantity)?;
             values.push(q);
             scaled.push(match c.op {
                 Op::AtMost | Op::Equal => (q - c.value) / s,
                 Op::AtLeast => (c.value - q) / s,
             });
         }
-        Some(Measured {
+        Ok(Measured {
             objective,
             objective_value,
             constraint_values: values,
@@ -377,10 +373,16 @@ impl DesignProblem {
 
     /// Fly design `x` at `tolerance_factor` and measure it: the measurement, the summary as JSON
     /// and the problem as flown (for reading further quantities).
-    pub fn measure_at(&self, x: &[f64], tolerance_factor: f64) -> Option<(Measured, Value, Value)> {
+    pub fn measure_at(
+        &self,
+        x: &[f64],
+        tolerance_factor: f64,
+    ) -> Result<(Measured, Value, Value), EvalError> {
         let (f, s, v) = self.fly(x, tolerance_factor, false)?;
         let m = self.measure(&f, &s, &v)?;
-        Some((m, serde_json::to_value(&s).ok()?, v))
+        let sv = serde_json::to_value(&s)
+            .map_err(|e| EvalError(format!("cannot read the flight's summary: {e}")))?;
+        Ok((m, sv, v))
     }
 
     /// Check that every quantity the objective and constraints name exists in a summary.
@@ -435,16 +437,21 @@ impl Nlp for DesignProblem {
     fn kinds(&self) -> &[Kind] {
         &self.kinds
     }
-    fn evaluate(&self, x: &[f64]) -> Option<Point> {
+    fn evaluate(&self, x: &[f64]) -> Result<Point, EvalError> {
+        if self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(EvalError("stopped from outside (Ctrl-C)".into()));
+        }
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         if let Some(p) = &self.progress {
             p.inc(1);
         }
-        let (f, s, v) = self.fly(x, self.tolerance_factor, false)?;
-        let m = self.measure(&f, &s, &v)?;
-        Some(Point {
-            f: m.objective,
-            c: m.scaled,
+        self.with_design(x, |v| {
+            let (f, s) = self.fly_value(v, x, self.tolerance_factor, false)?;
+            let m = self.measure(&f, &s, v)?;
+            Ok(Point {
+                f: m.objective,
+                c: m.scaled,
+            })
         })
     }
 }

@@ -6,6 +6,7 @@
 pub mod design;
 pub mod gradient;
 pub mod nlp;
+pub mod noise;
 pub mod qp;
 pub mod run;
 pub mod spec;

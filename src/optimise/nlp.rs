@@ -19,8 +19,14 @@ pub struct Point {
     pub c: Vec<f64>,
 }
 
-/// A bounded nonlinear program. `evaluate` returns `None` where the model cannot be evaluated
-/// (a failed flight): the optimisers treat that point as infeasible.
+/// Why a point could not be evaluated (a flight that did not reach its stop, a quantity it did
+/// not produce, a design outside what the problem allows), in words for the user.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct EvalError(pub String);
+
+/// A bounded nonlinear program. `evaluate` fails where the model cannot be evaluated (a failed
+/// flight): the optimisers treat that point as infeasible, and say why where it matters.
 pub trait Nlp: Sync {
     /// Lower bounds of the variables.
     fn lower(&self) -> &[f64];
@@ -29,7 +35,7 @@ pub trait Nlp: Sync {
     /// Kinds of the constraints.
     fn kinds(&self) -> &[Kind];
     /// Objective and constraints at `x`.
-    fn evaluate(&self, x: &[f64]) -> Option<Point>;
+    fn evaluate(&self, x: &[f64]) -> Result<Point, EvalError>;
 }
 
 /// Each constraint's violation: |c| for equalities, max(c, 0) for inequalities.

@@ -39,7 +39,8 @@ pub struct QpSolution {
     pub lambda_in: Vec<f64>,
     /// Multipliers of the upper and lower bounds, per variable (upper - lower).
     pub lambda_bounds: Vec<f64>,
-    /// L1 norm of the elastic slacks (0 unless elastic).
+    /// L1 norm of the linearised violation the step leaves: the elastic slacks (0 for a QP whose
+    /// linearised constraints are met; the SQP sets it for a step it shortens).
     pub elastic_violation: f64,
 }
 
@@ -78,6 +79,11 @@ pub struct QpData<'a> {
     pub hi: &'a DVector<f64>,
 }
 
+/// Solve min 1/2 x'Px + q'x, A x + s = b, s in the cones, scaled first: x = sigma x~ (sigma
+/// the size of the step's box) and the objective divided by kappa (its size over that box), so
+/// that clarabel's absolute tolerances are relative to the problem's own scale: near an optimum
+/// the step and the model's decrease are tiny (steps of 1e-9, decreases of 1e-15) and unscaled
+/// they would sit below the solver's tolerances. The duals are mapped back: z = kappa z~ / sigma.
 fn run(
     p: &DMatrix<f64>,
     q: &[f64],
@@ -85,7 +91,16 @@ fn run(
     b: &[f64],
     m_eq: usize,
     m_in: usize,
+    sigma: f64,
 ) -> Result<(Vec<f64>, Vec<f64>), QpError> {
+    let sigma = sigma.max(f64::MIN_POSITIVE);
+    let q_max = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let kappa = (sigma * sigma * p.amax())
+        .max(sigma * q_max)
+        .max(f64::MIN_POSITIVE);
+    let p_s = p * (sigma * sigma / kappa);
+    let q_s: Vec<f64> = q.iter().map(|v| v * sigma / kappa).collect();
+    let b_s: Vec<f64> = b.iter().map(|v| v / sigma).collect();
     let settings = DefaultSettingsBuilder::<f64>::default()
         .verbose(false)
         .max_iter(200)
@@ -95,16 +110,33 @@ fn run(
         .build()
         .map_err(|e| QpError::Setup(e.to_string()))?;
     let cones = [ZeroConeT(m_eq), NonnegativeConeT(m_in)];
-    let mut solver =
-        DefaultSolver::new(&to_csc(p, true), q, &to_csc(a, false), b, &cones, settings)
-            .map_err(|e| QpError::Setup(e.to_string()))?;
+    let mut solver = DefaultSolver::new(
+        &to_csc(&p_s, true),
+        &q_s,
+        &to_csc(a, false),
+        &b_s,
+        &cones,
+        settings,
+    )
+    .map_err(|e| QpError::Setup(e.to_string()))?;
     solver.solve();
     match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => {
-            Ok((solver.solution.x.clone(), solver.solution.z.clone()))
-        }
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Ok((
+            solver.solution.x.iter().map(|v| v * sigma).collect(),
+            solver
+                .solution
+                .z
+                .iter()
+                .map(|v| v * kappa / sigma)
+                .collect(),
+        )),
         other => Err(QpError::Status(format!("{other:?}"))),
     }
+}
+
+/// The size of a step box: the largest |bound|.
+fn box_size(lo: &DVector<f64>, hi: &DVector<f64>) -> f64 {
+    lo.amax().max(hi.amax())
 }
 
 /// Solve the QP as posed.
@@ -124,7 +156,15 @@ pub fn solve(data: &QpData<'_>) -> Result<QpSolution, QpError> {
         .chain((-data.lo).iter())
         .copied()
         .collect();
-    let (x, z) = run(data.b, data.g.as_slice(), &a, &b, me, mi + 2 * n)?;
+    let (x, z) = run(
+        data.b,
+        data.g.as_slice(),
+        &a,
+        &b,
+        me,
+        mi + 2 * n,
+        box_size(data.lo, data.hi),
+    )?;
     Ok(QpSolution {
         d: DVector::from_vec(x),
         lambda_eq: z[..me].to_vec(),
@@ -174,7 +214,7 @@ pub fn solve_elastic(data: &QpData<'_>, rho: f64) -> Result<QpSolution, QpError>
     for k in 0..nv - n {
         a[(me + mi + 2 * n + k, n + k)] = -1.0;
     }
-    let (x, z) = run(&p, &q, &a, &b, me, rows - me)?;
+    let (x, z) = run(&p, &q, &a, &b, me, rows - me, box_size(data.lo, data.hi))?;
     Ok(QpSolution {
         d: DVector::from_vec(x[..n].to_vec()),
         lambda_eq: z[..me].to_vec(),

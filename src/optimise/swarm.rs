@@ -10,10 +10,12 @@
 //! Kennedy & Eberhart (1995), "Particle swarm optimization", Proc. ICNN; argmin's implementation
 //! follows Zambrano-Bigiarini, Clerc & Rojas (2013), doi 10.1109/CEC.2013.6557848.
 
-use super::nlp::{Kind, Nlp, Point, Scaling};
+use super::nlp::{EvalError, Kind, Nlp, Point, Scaling};
 use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::particleswarm::ParticleSwarm;
 use rand::{rngs::StdRng, SeedableRng};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Cost of a point that cannot be evaluated.
 pub const FAILED_COST: f64 = 1e12;
@@ -44,6 +46,11 @@ pub struct SwarmResult {
     pub evaluations: usize,
     /// Generations run.
     pub iterations: u64,
+    /// Particles whose flights failed (costed at [`FAILED_COST`]).
+    pub failed: usize,
+    /// One of their causes (the first in alphabetical order, so that it does not depend on the
+    /// order in which threads finish).
+    pub failure: Option<String>,
 }
 
 struct Penalised<'a> {
@@ -51,6 +58,8 @@ struct Penalised<'a> {
     scaling: Scaling,
     kinds: Vec<Kind>,
     options: SwarmOptions,
+    failed: &'a AtomicUsize,
+    failure: &'a Mutex<Option<String>>,
 }
 
 /// The penalised cost of a point.
@@ -75,8 +84,16 @@ impl CostFunction for Penalised<'_> {
     type Output = f64;
     fn cost(&self, z: &Self::Param) -> Result<f64, Error> {
         let p = self.nlp.evaluate(&self.scaling.to_x(z));
+        if let Err(EvalError(cause)) = &p {
+            self.failed.fetch_add(1, Ordering::Relaxed);
+            if let Ok(mut first) = self.failure.lock() {
+                if first.as_ref().is_none_or(|f| cause < f) {
+                    *first = Some(cause.clone());
+                }
+            }
+        }
         Ok(penalised_cost(
-            p.as_ref(),
+            p.as_ref().ok(),
             &self.kinds,
             self.options.penalty,
             self.options.objective_scale,
@@ -87,11 +104,15 @@ impl CostFunction for Penalised<'_> {
 /// Run the swarm. Errors are argmin's (none are expected from a finite cost).
 pub fn swarm(nlp: &dyn Nlp, options: SwarmOptions) -> Result<SwarmResult, Error> {
     let n = nlp.lower().len();
+    let failed = AtomicUsize::new(0);
+    let failure = Mutex::new(None);
     let problem = Penalised {
         nlp,
         scaling: Scaling::of(nlp),
         kinds: nlp.kinds().to_vec(),
         options,
+        failed: &failed,
+        failure: &failure,
     };
     let solver = ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), options.particles.max(2))
         .with_rng_generator(StdRng::seed_from_u64(options.seed));
@@ -108,5 +129,7 @@ pub fn swarm(nlp: &dyn Nlp, options: SwarmOptions) -> Result<SwarmResult, Error>
         cost: best.cost,
         evaluations: options.particles.max(2) * (iterations as usize + 1),
         iterations,
+        failed: failed.load(Ordering::Relaxed),
+        failure: failure.lock().ok().and_then(|f| f.clone()),
     })
 }

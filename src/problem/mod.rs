@@ -6,6 +6,7 @@
 //! once.
 
 pub mod paths;
+pub mod study;
 mod types;
 pub mod validate;
 pub mod variation;
@@ -13,6 +14,7 @@ pub mod variation;
 pub use types::*;
 
 use crate::propulsion::motor_file::{self, MotorCurve, MotorFileError, ThrustUnit};
+use serde::Deserialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -230,21 +232,64 @@ impl Source {
         issues
     }
 
+    /// The issues of the physical problem at `value`, its study sections left out: what typing
+    /// and validating it reports (a field error as one issue).
+    pub fn physical_issues(&self, value: &Value) -> Vec<Issue> {
+        let mut v = value.clone();
+        if let Some(o) = v.as_object_mut() {
+            o.remove("optimise");
+            o.remove("pareto");
+        }
+        match self.problem(&v) {
+            Ok(_) => Vec::new(),
+            Err(ProblemError::Invalid { issues, .. }) => issues,
+            Err(ProblemError::Field { path, message, .. }) => vec![Issue {
+                path,
+                found: "(see the message)".into(),
+                allowed: message,
+            }],
+            Err(e) => vec![Issue {
+                path: "(top level)".into(),
+                found: String::new(),
+                allowed: e.to_string(),
+            }],
+        }
+    }
+
+    /// The issues of a problem's study sections (`optimise`, `pareto`) against the problem.
+    pub fn study_issues(&self, problem: &Problem, value: &Value) -> Vec<Issue> {
+        let retype = |v: &Value| self.physical_issues(v);
+        let mut issues = Vec::new();
+        if let Some(spec) = &problem.optimise {
+            issues.extend(study::check_optimise(spec, value, problem, &retype));
+        }
+        if let Some(sweep) = &problem.pareto {
+            issues.extend(study::check_sweep(sweep, value, problem, &retype, "pareto"));
+        }
+        issues
+    }
+
     /// The typed, validated problem of a JSON value.
     pub fn problem(&self, value: &Value) -> Result<Problem, ProblemError> {
         let name = &self.name;
-        let mut problem: Problem = serde_path_to_error::deserialize(value).map_err(|e| {
-            let path = dotted(e.path());
-            ProblemError::Field {
-                file: name.clone(),
-                path: if path.is_empty() {
-                    "(top level)".into()
-                } else {
-                    path
-                },
-                message: e.into_inner().to_string(),
-            }
-        })?;
+        // Straight from the JSON tree (the optimiser types a problem per flight, and the path
+        // tracking costs several times the reading); on failure, again with the path tracked
+        // for the message.
+        let mut problem: Problem = match Problem::deserialize(value) {
+            Ok(p) => p,
+            Err(_) => serde_path_to_error::deserialize(value).map_err(|e| {
+                let path = dotted(e.path());
+                ProblemError::Field {
+                    file: name.clone(),
+                    path: if path.is_empty() {
+                        "(top level)".into()
+                    } else {
+                        path
+                    },
+                    message: e.into_inner().to_string(),
+                }
+            })?,
+        };
         let mut issues = self.load_files(&mut problem);
         issues.extend(validate::validate(&problem));
         if issues.is_empty() {
@@ -312,10 +357,11 @@ pub fn load_from(
             })
         }
         Ok(p) => {
-            let issues: Vec<Issue> = overrides
+            let mut issues: Vec<Issue> = overrides
                 .iter()
                 .filter_map(|(path, _)| variation::check(&p, path, "--set"))
                 .collect();
+            issues.extend(source.study_issues(&p, &value));
             if issues.is_empty() {
                 Ok((p, value))
             } else {

@@ -122,7 +122,7 @@ fn missing(root: &Value, path: &str) -> PathError {
 
 /// A JSON number; whole numbers are written as integers, so that integer fields (step counts)
 /// still read.
-fn json_number(value: f64) -> Option<serde_json::Number> {
+pub fn json_number(value: f64) -> Option<serde_json::Number> {
     if value.fract() == 0.0 && value.abs() < 9.0e15 {
         Some(serde_json::Number::from(value as i64))
     } else {

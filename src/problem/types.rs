@@ -55,12 +55,12 @@ pub struct Problem {
     /// Where the flight stops.
     #[serde(default)]
     pub stop: Stop,
-    /// The optimiser's section (read by `ascent optimise`); kept verbatim here.
+    /// The optimiser's section (run by `ascent optimise`; checked by every command).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub optimise: Option<serde_json::Value>,
-    /// The sweep of `ascent pareto` (read there); kept verbatim here.
+    pub optimise: Option<super::study::OptimiseSpec>,
+    /// The sweep of `ascent pareto` (run there; checked by every command).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pareto: Option<serde_json::Value>,
+    pub pareto: Option<super::study::SweepSpec>,
 }
 
 /// A launch site and launcher.

@@ -30,14 +30,29 @@ pub fn ascent_expecting(args: &[&str], code: i32) -> Output {
     o
 }
 
-/// Start `ascent` in the background, its output discarded.
-pub fn spawn_quiet(args: &[&str]) -> std::process::Child {
-    Command::new(env!("CARGO_BIN_EXE_ascent"))
+/// Start `ascent` in the background and return once it says on stderr that its work has begun
+/// (a line containing `started`); the rest of its stderr is drained behind it.
+pub fn spawn_started(args: &[&str], started: &str) -> std::process::Child {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
         .args(args)
         .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
         .spawn()
-        .expect("starts")
+        .expect("starts");
+    let mut lines = std::io::BufReader::new(child.stderr.take().expect("stderr"));
+    let mut seen = Vec::new();
+    loop {
+        let mut line = String::new();
+        let n = lines.read_line(&mut line).expect("reads stderr");
+        assert!(n > 0, "ended before `{started}`: {seen:?}");
+        if line.contains(started) {
+            break;
+        }
+        seen.push(line);
+    }
+    std::thread::spawn(move || std::io::copy(&mut lines, &mut std::io::sink()));
+    child
 }
 
 /// Send SIGINT (Ctrl-C) to a child and wait for it; its exit status.

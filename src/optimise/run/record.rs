@@ -1,0 +1,228 @@
+//! The record of a run, as written to `optimum.json`.
+
+use crate::optimise::spec::Op;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The record of a run, as written to `optimum.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Optimum {
+    /// `converged` (the first-order conditions hold and the re-flight agrees), or what it is
+    /// instead: `unverified`, `stalled`, `infeasible`, `max_iterations`, `max_evaluations`,
+    /// `qp_failed`, `evaluation_failed`, `interrupted`, `swarm_completed`, `swarm_failed`.
+    pub status: String,
+    /// The SQP's own ending (`converged`, `stalled`, ...), and for a stall the test that stopped
+    /// it (`small_step`, `objective_unchanged`, `line_search_failed`, `noise_limited`).
+    pub sqp_status: Option<String>,
+    /// The stall test, when the SQP stalled.
+    pub stalled_by: Option<String>,
+    /// Why it ended, in words: the test that stopped it and the measures against their tolerances.
+    pub reason: String,
+    /// Whether the re-flight at a 100 times tighter tolerance agrees.
+    pub verified: bool,
+    /// `auto`, `sqp` or `swarm`.
+    pub method: String,
+    /// SQP iterations (swarm generations for `swarm`).
+    pub iterations: usize,
+    /// Flights flown, verification included.
+    pub evaluations: usize,
+    /// Swarm and noise-probe seed.
+    pub seed: u64,
+    /// The swarm stage, when one ran.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub swarm: Option<SwarmRecord>,
+    /// The functions' noise, as last measured.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub noise: Option<NoiseRecord>,
+    /// The objective at the optimum.
+    pub objective: ObjectiveRecord,
+    /// Design variable path -> value.
+    pub design: BTreeMap<String, f64>,
+    /// Each design variable with its bounds, and which bound it ends on: an optimum on a bound
+    /// is a statement about the bound.
+    pub bounds: Vec<BoundRecord>,
+    /// Each constraint at the optimum.
+    pub constraints: Vec<ConstraintRecord>,
+    /// KKT residuals.
+    pub kkt: Kkt,
+    /// The re-flight.
+    pub verification: Verification,
+    /// Things that differ between otherwise identical runs.
+    pub run: RunInfo,
+}
+
+/// The objective.
+#[derive(Debug, Clone, Serialize)]
+pub struct ObjectiveRecord {
+    /// `minimise`, `maximise` or `fit`.
+    pub kind: String,
+    /// The quantity (none for fits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quantity: Option<String>,
+    /// Its value (the sum of squared normalised residuals for fits).
+    pub value: f64,
+    /// Fit terms at the optimum.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub fit: Vec<FitRecord>,
+}
+
+/// One fit term.
+#[derive(Debug, Clone, Serialize)]
+pub struct FitRecord {
+    /// Quantity.
+    pub quantity: String,
+    /// Observed.
+    pub target: f64,
+    /// Uncertainty.
+    pub sigma: f64,
+    /// Flown.
+    pub value: f64,
+    /// (value - target) / sigma.
+    pub residual: f64,
+}
+
+/// A design variable against its bounds.
+#[derive(Debug, Clone, Serialize)]
+pub struct BoundRecord {
+    /// Dotted path.
+    pub path: String,
+    /// Value at the optimum.
+    pub value: f64,
+    /// Lower bound.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+    /// `lower` or `upper` when the value is on that bound (within 1e-6 of the bounds' width),
+    /// else null.
+    pub active: Option<&'static str>,
+}
+
+impl BoundRecord {
+    /// The record of a variable's value against its bounds.
+    pub fn new(path: &str, value: f64, lower: f64, upper: f64) -> Self {
+        let tol = 1e-6 * (upper - lower);
+        BoundRecord {
+            path: path.to_string(),
+            value,
+            lower,
+            upper,
+            active: if value <= lower + tol {
+                Some("lower")
+            } else if value >= upper - tol {
+                Some("upper")
+            } else {
+                None
+            },
+        }
+    }
+}
+
+/// One constraint.
+#[derive(Debug, Clone, Serialize)]
+pub struct ConstraintRecord {
+    /// Quantity.
+    pub quantity: String,
+    /// Operator.
+    pub op: Op,
+    /// Bound.
+    pub bound: f64,
+    /// Value at the optimum.
+    pub value: f64,
+    /// Lagrange multiplier (objective units per constraint-scale unit; 0 when inactive).
+    pub multiplier: f64,
+    /// Within the constraint tolerance.
+    pub satisfied: bool,
+}
+
+/// KKT residuals at the optimum (null where they could not be measured).
+#[derive(Debug, Clone, Serialize)]
+pub struct Kkt {
+    /// ||grad f + J' lambda||_inf over the free variables, scaled objective per unit box.
+    pub stationarity: Option<f64>,
+    /// The tolerance it is held to: `optimise.sqp.tolerance`, or what the measured noise lets
+    /// finite differences resolve where that is larger.
+    pub stationarity_tolerance: Option<f64>,
+    /// Largest scaled violation.
+    pub max_violation: Option<f64>,
+    /// The tolerance it is held to (`optimise.sqp.constraint_tolerance`).
+    pub constraint_tolerance: f64,
+    /// Largest |lambda c| over the inequalities, scaled objective.
+    pub complementarity: Option<f64>,
+}
+
+/// The swarm stage.
+#[derive(Debug, Clone, Serialize)]
+pub struct SwarmRecord {
+    /// Generations run after the first.
+    pub generations: u64,
+    /// Flights.
+    pub flights: usize,
+    /// Flights that failed (costed as infeasible).
+    pub failed_flights: usize,
+    /// One of their causes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+    /// Whether its best particle replaced the start.
+    pub improved_start: bool,
+    /// Why the swarm could not run, if it could not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// One function's noise.
+#[derive(Debug, Clone, Serialize)]
+pub struct NoiseEstimate {
+    /// The function (`objective` or the constraint's quantity).
+    pub function: String,
+    /// Standard deviation, in the optimiser's units (objective as minimised; constraints scaled).
+    pub sigma: f64,
+    /// In words: the estimate and the difference order it came from, or why there is none.
+    pub estimate: String,
+}
+
+/// The noise probe.
+#[derive(Debug, Clone, Serialize)]
+pub struct NoiseRecord {
+    /// How it was measured.
+    pub method: String,
+    /// Where: the SQP's start, or its last point when it was measured again there before a stall.
+    pub at: String,
+    /// Flights.
+    pub flights: usize,
+    /// Each function.
+    pub functions: Vec<NoiseEstimate>,
+    /// Why the probe failed, if it did.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+/// The optimum re-flown at a tighter tolerance.
+#[derive(Debug, Clone, Serialize)]
+pub struct Verification {
+    /// Tolerance factor of the re-flight.
+    pub tolerance_factor: f64,
+    /// Objective at the run's tolerance.
+    pub objective: Option<f64>,
+    /// Objective at the tight tolerance.
+    pub objective_tight: Option<f64>,
+    /// Relative difference of the two.
+    pub objective_difference: Option<f64>,
+    /// Largest difference of the scaled constraints.
+    pub max_constraint_difference: Option<f64>,
+    /// Largest scaled violation at the tight tolerance.
+    pub max_violation_tight: Option<f64>,
+    /// The tolerance they are held to.
+    pub tolerance: f64,
+    /// Why a re-flight could not be measured, if one could not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failure: Option<String>,
+}
+
+/// Wall time and threads: left out when comparing runs.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunInfo {
+    /// Wall time, s.
+    pub wall_time_s: f64,
+    /// Threads used.
+    pub threads: usize,
+}
