@@ -137,12 +137,52 @@ fn out_of_range_behaviour() {
     }
 }
 
+/// Where the paper's 21-layer routine steps its pressure and density up (its layers' base values
+/// are rounded table entries, not continued from the layer below): the routine is reproduced as
+/// published, so these are kept, and found exactly here by a 10 m scan.
+const TEWARI_STEPS_M: [f64; 6] = [11_019.0, 32_162.0, 47_350.0, 71_802.0, 86_000.0, 700_000.0];
+
+/// Whether [lo, hi] holds one of the routine's steps (each given to within 10 m).
+fn straddles_a_step(lo: f64, hi: f64) -> bool {
+    TEWARI_STEPS_M
+        .iter()
+        .any(|s| lo <= s + 10.0 && hi >= s - 10.0)
+}
+
+#[test]
+fn the_paper_routine_steps_up_only_at_its_six_rounded_layer_bases() {
+    let a = TewariAtmosphere::new();
+    let mut steps = Vec::new();
+    let mut prev = a.at(-4_900.0);
+    let mut h = -4_900.0;
+    while h < 2_000_000.0 {
+        let next = h + 10.0;
+        let s = a.at(next);
+        if s.density_kg_m3 >= prev.density_kg_m3 || s.pressure_pa >= prev.pressure_pa {
+            steps.push(next);
+        }
+        prev = s;
+        h = next;
+    }
+    assert_eq!(steps.len(), TEWARI_STEPS_M.len(), "{steps:?}");
+    for (found, known) in steps.iter().zip(TEWARI_STEPS_M) {
+        assert!((found - known).abs() <= 10.0, "{steps:?}");
+    }
+}
+
 proptest! {
     #[test]
     fn density_and_pressure_fall_with_altitude(h in -4_900.0..1_999_000.0f64, dh in 1.0..5_000.0f64) {
-        for a in [&Us76Hybrid::new() as &dyn Atmosphere, &TewariAtmosphere::new()] {
+        let top = (h + dh).min(2_000_000.0);
+        let (us76, tewari) = (Us76Hybrid::new(), TewariAtmosphere::new());
+        let models: Vec<&dyn Atmosphere> = if straddles_a_step(h, top) {
+            vec![&us76]
+        } else {
+            vec![&us76, &tewari]
+        };
+        for a in models {
             let lo = a.at(h);
-            let hi = a.at((h + dh).min(2_000_000.0));
+            let hi = a.at(top);
             prop_assert!(hi.density_kg_m3 < lo.density_kg_m3);
             prop_assert!(hi.pressure_pa < lo.pressure_pa);
             prop_assert!(lo.temperature_k > 150.0 && lo.temperature_k < 3000.0);
