@@ -54,7 +54,7 @@ enum Command {
     Optimise {
         /// The problem file (JSON) with an `optimise` section.
         problem: PathBuf,
-        /// Output directory (default results/<problem stem>/).
+        /// Output directory (default results/<problem stem>/optimise/).
         #[arg(long)]
         out: Option<PathBuf>,
         /// auto (swarm then SQP), sqp or swarm.
@@ -91,14 +91,19 @@ enum Command {
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
     },
-    /// Regenerate results/: the canonical runs (Aerobee reconstruction, leo_cubesat optimum,
-    /// SS-520-5 flight, reference orbit).
-    Gallery,
+    /// Regenerate results/: the canonical runs (Aerobee reconstruction, leo_cubesat optimum and
+    /// sweep, SS-520-5, SS-520-4 and two-stage SS-520 flights, reference orbit).
+    Gallery {
+        /// The ascent checkout (default: here if it holds problems/, else the checkout this
+        /// binary was built from).
+        #[arg(long)]
+        root: Option<PathBuf>,
+    },
     /// Fly a problem file and write summary.json, trajectory.csv and events.csv.
     Simulate {
         /// The problem file (JSON).
         problem: PathBuf,
-        /// Output directory (default results/<problem stem>/).
+        /// Output directory (default results/<problem stem>/simulate/).
         #[arg(long)]
         out: Option<PathBuf>,
         /// Override a number: --set launch.elevation_deg=84.
@@ -114,7 +119,9 @@ fn print_out(text: &str) {
     let _ = writeln!(out, "{text}").and_then(|()| out.flush());
 }
 
-/// Print a command's text and turn its outcome into the process exit code.
+/// Print a command's text and turn its outcome into the process exit code (documented in
+/// `ascent::commands`: 0 success, 1 not a success, 2 bad input, 3 outputs not written, 130
+/// interrupted).
 fn finish(result: Result<(String, i32), CommandError>) -> ExitCode {
     match result {
         Ok((text, code)) => {
@@ -192,7 +199,7 @@ fn main() -> ExitCode {
             };
             finish(commands::pareto(&problem, &args))
         }
-        Command::Gallery => finish(commands::gallery()),
+        Command::Gallery { root } => finish(commands::gallery(root.as_deref())),
         Command::Simulate { problem, out, set } => finish(
             commands::simulate(&problem, out.as_deref(), &set).map(|(t, ok)| (t, i32::from(!ok))),
         ),

@@ -29,6 +29,9 @@ pub struct Point {
     /// How its optimum was started: `global` (swarm, then SQP), `warm from V` (the neighbour at
     /// swept value V), `global after warm from V`, or `repaired from V` (the repair pass).
     pub start: String,
+    /// Every attempt at the point, in order, with its status (`global: infeasible`, `warm from
+    /// 74: converged`, `repair from 73: stalled`): a failed point says what was tried.
+    pub attempts: Vec<String>,
     /// On the non-dominated front.
     pub non_dominated: bool,
 }
@@ -80,29 +83,30 @@ fn optimise_point(
         let mut design = DesignProblem::new(v.clone(), source.clone(), &s)?;
         Ok(run::run(&mut design, &s, method, s.seed, s.max_evaluations, stop).optimum)
     };
-    let mut optimum = match warm {
-        Some((_, x)) => attempt(MethodChoice::Sqp, Some(x))?,
-        None => attempt(MethodChoice::Auto, None)?,
+    let (label, first) = match warm {
+        Some((from, x)) => (
+            format!("warm from {from}"),
+            attempt(MethodChoice::Sqp, Some(x))?,
+        ),
+        None => ("global".to_string(), attempt(MethodChoice::Auto, None)?),
     };
-    let mut start = match warm {
-        Some((from, _)) => format!("warm from {from}"),
-        None => "global".to_string(),
-    };
+    let mut attempts = vec![format!("{label}: {}", first.status)];
+    let (mut optimum, mut start) = (first, label);
     let converged = |o: &Optimum| o.verified && o.status == "converged";
     let interrupted = stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    if let (Some((from, _)), false, false) = (warm, converged(&optimum), interrupted) {
-        if !warm_only {
-            let global = attempt(MethodChoice::Auto, None)?;
-            if converged(&global) {
-                optimum = global;
-                start = format!("global after warm from {from}");
-            }
+    if warm.is_some() && !warm_only && !converged(&optimum) && !interrupted {
+        let global = attempt(MethodChoice::Auto, None)?;
+        attempts.push(format!("global restart: {}", global.status));
+        if converged(&global) {
+            start = format!("global after {start}");
+            optimum = global;
         }
     }
     Ok(Point {
         value,
         optimum,
         start,
+        attempts,
         non_dominated: false,
     })
 }
@@ -213,12 +217,16 @@ fn repair(
                     value,
                     stop,
                 )?;
+                let mut attempts = std::mem::take(&mut points[i].attempts);
+                attempts.push(format!("repair from {from}: {}", p.optimum.status));
                 if p.ok() {
                     p.start = format!("repaired from {from}");
+                    p.attempts = attempts;
                     points[i] = p;
                     changed = true;
                     break;
                 }
+                points[i].attempts = attempts;
             }
         }
         if !changed {

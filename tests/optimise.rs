@@ -72,14 +72,25 @@ fn the_same_seed_gives_the_same_bytes_on_one_and_two_threads() {
             "7",
         ]);
         assert_eq!(o.status.code(), Some(0));
-        let mut v = read_json(&out.join("optimum.json"));
-        // Wall time and the thread count are what differ: they live under `run`.
-        assert!(v["run"]["wall_time_s"].as_f64().expect("wall") > 0.0);
-        v.as_object_mut().expect("object").remove("run");
-        texts.push((
-            serde_json::to_string(&v).expect("text"),
-            std::fs::read(out.join("history.csv")).expect("h"),
-        ));
+        // Every file is the same bytes whatever the thread count: wall times and threads are
+        // on the console only.
+        let mut files = Vec::new();
+        for f in [
+            "optimum.json",
+            "history.csv",
+            "summary.json",
+            "trajectory.csv",
+            "report.html",
+            "problem_optimised.json",
+        ] {
+            files.push(std::fs::read(out.join(f)).expect(f));
+        }
+        let text = String::from_utf8_lossy(&files[0]).to_string();
+        assert!(
+            !text.contains("wall") && !text.contains("threads"),
+            "{text}"
+        );
+        texts.push(files);
     }
     assert_eq!(texts[0], texts[1]);
 }

@@ -115,7 +115,8 @@ fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
     let mut r = csv::Reader::from_path(out.join("pareto.csv")).expect("csv");
     let headers = r.headers().expect("header").clone();
     assert_eq!(&headers[0], "launch.elevation_deg");
-    assert_eq!(&headers[1], "objective");
+    // The objective column is named by its quantity (units included).
+    assert_eq!(&headers[1], "vehicle.payload_mass_kg");
     for h in [
         "launch.azimuth_deg",
         "insertion.orbit.perigee_altitude_m",
@@ -149,7 +150,10 @@ fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
     assert!(svg_polylines(&out.join("pareto.svg")) >= 1);
     png_size(&out.join("pareto.png"));
     let md = std::fs::read_to_string(out.join("pareto.md")).expect("md");
-    assert!(md.contains("![Pareto front](pareto.png)") && md.contains("| 73.0000 |"));
+    assert!(
+        md.contains("![Pareto front](pareto.png)") && md.contains("| 73 | 4.0508"),
+        "{md}"
+    );
 }
 
 #[test]

@@ -108,6 +108,18 @@ pub struct Summary {
     pub ascent_version: String,
     /// SHA-256 of the problem as run (its canonical JSON, after `--set`).
     pub problem_sha256: String,
+    /// The `--set` overrides the run was made with, in order (none: the file as written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<Setting>,
+}
+
+/// One `--set PATH=VALUE` override, as recorded in the outputs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Setting {
+    /// Dotted path.
+    pub path: String,
+    /// The value set.
+    pub value: f64,
 }
 
 /// The final state.
@@ -300,5 +312,6 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
         rejected_steps: flight.stats.rejected_steps,
         ascent_version: env!("CARGO_PKG_VERSION").to_string(),
         problem_sha256: problem_sha256.to_string(),
+        overrides: Vec::new(),
     }
 }

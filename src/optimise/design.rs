@@ -184,9 +184,8 @@ impl DesignProblem {
     }
 
     /// Show progress on a bar (ticked once per flight).
-    pub fn with_progress(mut self, bar: ProgressBar) -> Self {
+    pub fn set_progress(&mut self, bar: ProgressBar) {
         self.progress = Some(bar);
-        self
     }
 
     /// Make evaluations fail at once when `stop` is set.

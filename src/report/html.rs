@@ -17,9 +17,15 @@ fn opt(v: Option<f64>, scale: f64, digits: usize, unit: &str) -> String {
     v.map_or("-".into(), |x| format!("{:.*} {unit}", digits, x / scale))
 }
 
-/// The page. `figures` are (file name, caption) of images next to it; `extra` is HTML inserted
-/// after the summary (the optimiser's table).
-pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
+/// The page. `figures` are (file name, caption) of images next to it, `files` (name, what it
+/// holds) the run's other files, linked; `extra` is HTML inserted after the summary (a client's
+/// [`section`]).
+pub fn report(
+    s: &Summary,
+    figures: &[(&str, &str)],
+    files: &[(&str, &str)],
+    extra: &str,
+) -> String {
     let mut out = String::new();
     out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
     out.push_str(&format!("<title>{}</title>\n", escape(&s.name)));
@@ -37,15 +43,19 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
         format!("{:.2} kg", s.initial_mass_kg),
     );
     row(&mut out, "payload", format!("{:.3} kg", s.payload_mass_kg));
-    row(&mut out, "apogee", opt(s.apogee_altitude_m, 1e3, 3, "km"));
     row(
         &mut out,
-        "time to apogee",
+        "apex of the ascent (first apogee of the flight)",
+        opt(s.apogee_altitude_m, 1e3, 3, "km"),
+    );
+    row(
+        &mut out,
+        "time of the apex",
         opt(s.apogee_time_s, 1.0, 2, "s"),
     );
     row(
         &mut out,
-        "apogee downrange",
+        "downrange at the apex",
         opt(s.apogee_downrange_m, 1e3, 3, "km"),
     );
     row(&mut out, "impact time", opt(s.impact_time_s, 1.0, 2, "s"));
@@ -70,7 +80,7 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
             &mut out,
             "insertion orbit",
             format!(
-                "{:.1} x {} km, inclination {:.3} deg ({})",
+                "perigee {:.1} km, apogee {} km, inclination {:.3} deg ({})",
                 i.orbit.perigee_altitude_m / 1e3,
                 i.orbit
                     .apogee_altitude_m
@@ -97,6 +107,16 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
         format!("{} / {}", s.rhs_evaluations, s.steps),
     );
     row(&mut out, "problem SHA-256", s.problem_sha256.clone());
+    if s.overrides.is_empty() {
+        row(&mut out, "overrides", "none: the file as written".into());
+    }
+    for o in &s.overrides {
+        row(
+            &mut out,
+            &format!("--set {}", o.path),
+            super::number(o.value),
+        );
+    }
     row(&mut out, "ascent version", s.ascent_version.clone());
     out.push_str("</table>\n");
     out.push_str(extra);
@@ -122,72 +142,26 @@ pub fn report(s: &Summary, figures: &[(&str, &str)], extra: &str) -> String {
             escape(caption)
         ));
     }
-    out.push_str("<p>Files: summary.json, trajectory.csv, events.csv, ground_track.kml (opens in Google Earth).</p>\n");
+    out.push_str("<h2>Files</h2>\n<ul>\n");
+    for (file, what) in files {
+        out.push_str(&format!(
+            "<li><a href=\"{0}\">{0}</a>: {1}</li>\n",
+            escape(file),
+            escape(what)
+        ));
+    }
+    out.push_str("</ul>\n");
     out.push_str("</body>\n</html>\n");
     out
 }
 
-/// The optimiser's result as an HTML section: status, objective, design and constraints.
-pub fn optimum_table(o: &crate::optimise::run::Optimum) -> String {
-    let mut out = String::from("<h2>Optimum</h2>\n<table>\n");
-    row(
-        &mut out,
-        "status",
-        format!(
-            "{} ({})",
-            o.status,
-            if o.verified {
-                "verified"
-            } else {
-                "not verified"
-            }
-        ),
-    );
-    row(
-        &mut out,
-        "method",
-        format!(
-            "{}, {} iterations, {} flights, seed {}",
-            o.method, o.iterations, o.evaluations, o.seed
-        ),
-    );
-    row(
-        &mut out,
-        &format!("objective ({})", o.objective.kind),
-        format!(
-            "{} {}",
-            o.objective.value,
-            o.objective.quantity.clone().unwrap_or_default()
-        ),
-    );
-    for b in &o.bounds {
-        row(
-            &mut out,
-            &b.path,
-            match b.active {
-                Some(side) => format!(
-                    "{} (on its {side} bound: {} to {})",
-                    b.value, b.lower, b.upper
-                ),
-                None => format!("{} ({} to {})", b.value, b.lower, b.upper),
-            },
-        );
+/// A client's section of the page: a title and (label, value) rows, escaped. The optimiser hands
+/// its record this way (the report draws what clients hand it).
+pub fn section(title: &str, rows: &[(String, String)]) -> String {
+    let mut out = format!("<h2>{}</h2>\n<table>\n", escape(title));
+    for (k, v) in rows {
+        row(&mut out, k, v.clone());
     }
     out.push_str("</table>\n");
-    if !o.constraints.is_empty() {
-        out.push_str("<table>\n<tr><th>constraint</th><th>value</th><th>bound</th><th>multiplier</th><th>satisfied</th></tr>\n");
-        for c in &o.constraints {
-            out.push_str(&format!(
-                "<tr><td>{}</td><td>{}</td><td>{} {}</td><td>{:.4e}</td><td>{}</td></tr>\n",
-                escape(&c.quantity),
-                c.value,
-                escape(c.op.symbol()),
-                c.bound,
-                c.multiplier,
-                if c.satisfied { "yes" } else { "no" }
-            ));
-        }
-        out.push_str("</table>\n");
-    }
     out
 }

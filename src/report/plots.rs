@@ -481,41 +481,44 @@ pub fn launcher_figure(name: &str, flight: &Flight) -> Figure {
     }
 }
 
+/// One point of a sweep as a client hands it: the swept value, the verified optimum's objective
+/// (`None`: no verified optimum there) and whether it is on the non-dominated front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// The swept value.
+    pub swept: f64,
+    /// The objective of the verified optimum, if there is one.
+    pub objective: Option<f64>,
+    /// On the non-dominated front.
+    pub non_dominated: bool,
+}
+
 /// Objective against the swept value: verified points as a line, the non-dominated ones marked,
-/// failed points as red crosses, the best point labelled.
+/// the best point labelled; points without a verified optimum as crosses along the bottom of the
+/// panel (no objective is drawn for them: none was found).
 pub fn pareto_figure(
     title: &str,
     x_label: &str,
     y_label: &str,
-    points: &[crate::pareto::Point],
+    maximise: bool,
+    points: &[SweepPoint],
 ) -> Figure {
     let ok: Vec<(f64, f64)> = points
         .iter()
-        .filter(|p| p.ok())
-        .map(|p| (p.value, p.optimum.objective.value))
+        .filter_map(|p| p.objective.map(|f| (p.swept, f)))
         .collect();
     let front: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.non_dominated)
-        .map(|p| (p.value, p.optimum.objective.value))
+        .filter_map(|p| p.objective.map(|f| (p.swept, f)))
         .collect();
+    let floor = ok.iter().map(|q| q.1).fold(f64::INFINITY, f64::min);
+    let floor = if floor.is_finite() { floor } else { 0.0 };
     let failed: Vec<(f64, f64)> = points
         .iter()
-        .filter(|p| !p.ok())
-        .map(|p| {
-            (
-                p.value,
-                if p.optimum.objective.value.is_finite() {
-                    p.optimum.objective.value
-                } else {
-                    0.0
-                },
-            )
-        })
+        .filter(|p| p.objective.is_none())
+        .map(|p| (p.swept, floor))
         .collect();
-    let maximise = points
-        .first()
-        .is_some_and(|p| p.optimum.objective.kind == "maximise");
     let best = ok
         .iter()
         .copied()
@@ -537,7 +540,7 @@ pub fn pareto_figure(
     });
     if !failed.is_empty() {
         series.push(Series {
-            label: "failed or unverified".into(),
+            label: "no verified optimum (status in pareto.csv)".into(),
             points: failed,
             scatter: true,
             colour: 1,

@@ -602,10 +602,7 @@ fn finish(design: &DesignProblem, setup: &Setup, x: Vec<f64>, ending: Ending) ->
         constraints: constraint_records(design, spec, &check, &multipliers),
         kkt,
         verification,
-        run: RunInfo {
-            wall_time_s: 0.0,
-            threads: rayon::current_num_threads(),
-        },
+        overrides: Vec::new(),
     };
     Outcome {
         optimum,

@@ -47,8 +47,9 @@ pub struct Optimum {
     pub kkt: Kkt,
     /// The re-flight.
     pub verification: Verification,
-    /// Things that differ between otherwise identical runs.
-    pub run: RunInfo,
+    /// The `--set` overrides the run was made with (none: the file as written).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub overrides: Vec<crate::flight::summary::Setting>,
 }
 
 /// The objective.
@@ -216,13 +217,4 @@ pub struct Verification {
     /// Why a re-flight could not be measured, if one could not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
-}
-
-/// Wall time and threads: left out when comparing runs.
-#[derive(Debug, Clone, Serialize)]
-pub struct RunInfo {
-    /// Wall time, s.
-    pub wall_time_s: f64,
-    /// Threads used.
-    pub threads: usize,
 }

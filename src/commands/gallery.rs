@@ -1,0 +1,66 @@
+//! `ascent gallery`: regenerate the committed outputs of the canonical runs.
+
+use super::{optimise, pareto, simulate, CommandError, OptimiseArgs, ParetoArgs};
+use std::path::{Path, PathBuf};
+
+/// The checkout whose `problems/` and `results/` the gallery uses: `root` if given, else the
+/// working directory if it holds the problems, else the checkout this binary was built from.
+fn checkout(root: Option<&Path>) -> Result<PathBuf, CommandError> {
+    let has_problems = |d: &Path| d.join("problems").join("leo_cubesat.json").is_file();
+    let candidates: Vec<PathBuf> = match root {
+        Some(r) => vec![r.to_path_buf()],
+        None => vec![
+            PathBuf::from("."),
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")),
+        ],
+    };
+    candidates
+        .into_iter()
+        .find(|d| has_problems(d))
+        // Here: paths relative to the working directory, as the console shows them.
+        .map(|d| if d == Path::new(".") { PathBuf::new() } else { d })
+        .ok_or_else(|| {
+            CommandError::Input(format!(
+                "gallery: no problems/leo_cubesat.json {}; allowed: run it in the ascent checkout or give --root DIR",
+                root.map_or("here or in the checkout ascent was built from".into(), |r| format!(
+                    "under {}",
+                    r.display()
+                ))
+            ))
+        })
+}
+
+/// Regenerate `results/` of the checkout: the Aerobee reconstruction, the leo_cubesat optimum
+/// and its Pareto sweep of payload against launch elevation, the SS-520-5 flight, the SS-520-4
+/// and two-stage SS-520 checks and the reference orbit. The exit code is the worst of the runs'.
+pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
+    let root = checkout(root)?;
+    let problem = |name: &str| root.join("problems").join(format!("{name}.json"));
+    let out = |name: &str, command: &str| root.join("results").join(name).join(command);
+    let mut lines = Vec::new();
+    let mut code = 0;
+    for name in ["aerobee150a", "leo_cubesat"] {
+        let args = OptimiseArgs {
+            out: Some(out(name, "optimise")),
+            ..Default::default()
+        };
+        let (text, c) = optimise(&problem(name), &args)?;
+        lines.push(text);
+        code = code.max(c);
+    }
+    let args = ParetoArgs {
+        out: Some(out("leo_cubesat", "pareto")),
+        ..Default::default()
+    };
+    let (text, c) = pareto(&problem("leo_cubesat"), &args)?;
+    lines.push(text);
+    code = code.max(c);
+    for name in ["ss520_5", "ss520_4", "ss520_sounding", "orbit_leo"] {
+        let (text, ok) = simulate(&problem(name), Some(&out(name, "simulate")), &[])?;
+        lines.push(text);
+        if !ok {
+            code = code.max(1);
+        }
+    }
+    Ok((lines.join("\n\n"), code))
+}

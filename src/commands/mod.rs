@@ -1,0 +1,200 @@
+//! The command-line commands as library functions: `main.rs` parses arguments and calls these.
+//! One file a command; this one holds what they share: errors and exit codes, `--set`, where
+//! outputs go (checked before any work), thread pools, progress bars and the interrupt flag.
+//!
+//! Exit codes, for scripts: 0 the command did what was asked (a flight reached its stop, an
+//! optimum converged and verified, a sweep completed with at least one verified point); 1 it ran
+//! but the result is not a success (the status and its reason are in the outputs and on the
+//! console); 2 bad input (nothing written); 3 the outputs could not be written; 130 interrupted
+//! by Ctrl-C (finished work written).
+
+mod atmosphere;
+mod gallery;
+mod optimise;
+mod outputs;
+mod pareto;
+mod simulate;
+
+pub use atmosphere::atmosphere;
+pub use gallery::gallery;
+pub use optimise::{optimise, OptimiseArgs};
+pub use outputs::{flight_outputs, human_summary};
+pub use pareto::{pareto, ParetoArgs};
+pub use simulate::simulate;
+
+use crate::flight::summary::Setting;
+use crate::problem::{self, ProblemError};
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Exit code: the run completed but its result is not a success.
+pub const EXIT_NOT_A_SUCCESS: i32 = 1;
+/// Exit code: interrupted by Ctrl-C.
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// Why a command failed, and the exit code that goes with it.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum CommandError {
+    /// Bad input: exit code 2, nothing written.
+    #[error("{0}")]
+    Input(String),
+    /// The run failed after the input was accepted: exit code 1.
+    #[error("{0}")]
+    Run(String),
+    /// The outputs could not be written: exit code 3.
+    #[error("{0}")]
+    Io(String),
+}
+
+impl CommandError {
+    /// The process exit code.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CommandError::Input(_) => 2,
+            CommandError::Run(_) => 1,
+            CommandError::Io(_) => 3,
+        }
+    }
+}
+
+impl From<ProblemError> for CommandError {
+    fn from(e: ProblemError) -> Self {
+        CommandError::Input(e.to_string())
+    }
+}
+
+/// Parse `--set PATH=VALUE` arguments.
+pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>, CommandError> {
+    sets.iter()
+        .map(|s| {
+            problem::paths::parse_assignment(s)
+                .map_err(|e| CommandError::Input(format!("--set: {e}")))
+        })
+        .collect()
+}
+
+/// The overrides as recorded in the outputs.
+pub fn settings(overrides: &[(String, f64)]) -> Vec<Setting> {
+    overrides
+        .iter()
+        .map(|(path, value)| Setting {
+            path: path.clone(),
+            value: *value,
+        })
+        .collect()
+}
+
+/// Default output directory of a command: `results/<problem file stem>/<command>/`, so that
+/// each command's files describe one run of it.
+pub fn default_out_dir(problem_file: &Path, command: &str) -> PathBuf {
+    let stem = problem_file
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "run".into());
+    PathBuf::from("results").join(stem).join(command)
+}
+
+/// Make sure the output directory can be written before any work is done: a file is written and
+/// removed in it (the directories made for the check are removed again, so that bad input found
+/// later still leaves nothing behind). Bad input (exit 2) if it cannot.
+pub fn prepare_out(dir: &Path) -> Result<PathBuf, CommandError> {
+    let refuse = |e: std::io::Error| {
+        CommandError::Input(format!(
+            "--out {}: cannot be written ({e}); allowed: a directory this user can write",
+            dir.display()
+        ))
+    };
+    // The topmost directory this check creates.
+    let mut created = None;
+    let mut probe = dir.to_path_buf();
+    while !probe.exists() {
+        created = Some(probe.clone());
+        match probe.parent() {
+            Some(p) if !p.as_os_str().is_empty() => probe = p.to_path_buf(),
+            _ => break,
+        }
+    }
+    let checked = std::fs::create_dir_all(dir).and_then(|()| {
+        tempfile::Builder::new()
+            .prefix(".ascent-write-check.")
+            .suffix(".tmp")
+            .tempfile_in(dir)
+            .map(drop)
+    });
+    if let Some(top) = created {
+        let _ = std::fs::remove_dir_all(top);
+    }
+    checked.map_err(refuse)?;
+    Ok(dir.to_path_buf())
+}
+
+/// Write a set of outputs into `dir` (exit 3 if that fails now).
+pub fn commit(outputs: crate::report::OutputSet, dir: &Path) -> Result<(), CommandError> {
+    outputs
+        .commit(dir)
+        .map(|_| ())
+        .map_err(|e| CommandError::Io(format!("cannot write {}: {e}", dir.display())))
+}
+
+/// An encoding failure of an output (exit 1: nothing a user did).
+pub fn encode_error(e: &dyn std::fmt::Display) -> CommandError {
+    CommandError::Run(format!("cannot encode outputs: {e}"))
+}
+
+/// SHA-256 of a problem's canonical JSON (sorted keys, compact).
+pub fn problem_sha256(value: &serde_json::Value) -> String {
+    let bytes = serde_json::to_vec(value).unwrap_or_default();
+    let digest = Sha256::digest(&bytes);
+    digest.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// A rayon pool of `threads` threads (default: one per core).
+pub fn thread_pool(threads: Option<usize>) -> Result<rayon::ThreadPool, CommandError> {
+    let mut builder = rayon::ThreadPoolBuilder::new();
+    if let Some(t) = threads {
+        if t == 0 || t > 1024 {
+            return Err(CommandError::Input(format!(
+                "--threads: found {t}; allowed: 1 to 1024"
+            )));
+        }
+        builder = builder.num_threads(t);
+    }
+    builder
+        .build()
+        .map_err(|e| CommandError::Run(format!("cannot start threads: {e}")))
+}
+
+/// Set by Ctrl-C: the optimiser stops at its next step and writes what it has.
+pub static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Route Ctrl-C to [`INTERRUPTED`].
+pub fn catch_interrupt() {
+    let _ = ctrlc::set_handler(|| INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst));
+}
+
+/// Whether Ctrl-C was pressed.
+pub fn interrupted() -> bool {
+    INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+}
+
+/// A progress bar on stderr counting `what` (flights, points) of `len`, with the rate and the
+/// time left; drawn only on a terminal.
+pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::with_draw_target(
+        Some(len),
+        indicatif::ProgressDrawTarget::stderr(),
+    );
+    let template = format!("{{bar:30}} {{pos}}/{{len}} {what} ({{per_sec}}, {{eta}} left) {{msg}}");
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&template) {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// End a bar at the real end of the work (a run that needs fewer than its budget ends at 100 %).
+pub fn end_bar(bar: &indicatif::ProgressBar) {
+    bar.set_length(bar.position());
+    bar.finish();
+}

@@ -1,0 +1,286 @@
+//! `ascent optimise`: the optimiser on a problem file, its record and the optimum's flight.
+
+use super::{
+    catch_interrupt, commit, default_out_dir, encode_error, end_bar, flight_outputs, human_summary,
+    interrupted, parse_sets, prepare_out, problem_sha256, progress_bar, settings, thread_pool,
+    CommandError, EXIT_INTERRUPTED, EXIT_NOT_A_SUCCESS, INTERRUPTED,
+};
+use crate::flight::summary::{Setting, Summary};
+use crate::flight::{self, FlyOptions};
+use crate::optimise::design::DesignProblem;
+use crate::optimise::run::{self, Optimum, Outcome};
+use crate::optimise::spec::{MethodChoice, OptimiseSpec};
+use crate::problem::{self, Problem, ProblemError, Source};
+use crate::report::{self, html, number, tables};
+use std::path::{Path, PathBuf};
+
+/// Options of `ascent optimise` given on the command line (each overrides the file).
+#[derive(Debug, Clone, Default)]
+pub struct OptimiseArgs {
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Method.
+    pub method: Option<MethodChoice>,
+    /// Threads (default: all cores).
+    pub threads: Option<usize>,
+    /// Seed.
+    pub seed: Option<u64>,
+    /// Flight budget.
+    pub max_evaluations: Option<usize>,
+    /// `--set` overrides.
+    pub sets: Vec<String>,
+}
+
+/// The problem's `optimise` section (typed and checked when the problem was read).
+pub(super) fn optimise_spec(name: &str, problem: &Problem) -> Result<OptimiseSpec, CommandError> {
+    problem.optimise.clone().ok_or_else(|| {
+        CommandError::Input(format!(
+            "{name}: `optimise`: missing; allowed: an object with variables, objective and constraints (docs/problem-format.md)"
+        ))
+    })
+}
+
+/// Everything checked before the run.
+struct Prepared {
+    name: String,
+    spec: OptimiseSpec,
+    design: DesignProblem,
+    overrides: Vec<Setting>,
+    dir: PathBuf,
+    method: MethodChoice,
+    seed: u64,
+    budget: usize,
+    pool: rayon::ThreadPool,
+}
+
+/// Read and check the problem, its section, its quantities (on a flight of the file's design)
+/// and the output directory.
+fn prepare(file: &Path, args: &OptimiseArgs) -> Result<Prepared, CommandError> {
+    let name = file.display().to_string();
+    let overrides = parse_sets(&args.sets)?;
+    let source = Source::file(file);
+    let (problem, value) = problem::load_from(&source, file, &overrides)?;
+    let spec = optimise_spec(&name, &problem)?;
+    let pool = thread_pool(args.threads)?;
+    let invalid = |issues| {
+        CommandError::from(ProblemError::Invalid {
+            file: name.clone(),
+            issues,
+        })
+    };
+    let design = DesignProblem::new(value, source, &spec).map_err(invalid)?;
+    let (_, summary0, v0) = design
+        .fly(&design.file_values(), 1.0, false)
+        .map_err(|e| CommandError::Input(format!("{name}: the file's design: {e}")))?;
+    let missing = design.check_quantities(&summary0, &v0);
+    if !missing.is_empty() {
+        return Err(invalid(missing));
+    }
+    let dir = prepare_out(
+        &args
+            .out
+            .clone()
+            .unwrap_or_else(|| default_out_dir(file, "optimise")),
+    )?;
+    Ok(Prepared {
+        name,
+        method: args.method.unwrap_or(spec.method),
+        seed: args.seed.unwrap_or(spec.seed),
+        budget: args.max_evaluations.unwrap_or(spec.max_evaluations),
+        spec,
+        design,
+        overrides: settings(&overrides),
+        dir,
+        pool,
+    })
+}
+
+/// Run the methods with a progress bar and Ctrl-C; the outcome and its wall time.
+fn run_optimiser(p: &mut Prepared) -> (Outcome, f64) {
+    let bar = progress_bar(p.budget as u64, "flights of the budget");
+    p.design.set_progress(bar.clone());
+    catch_interrupt();
+    // The signal a script (or a test) can wait for: the work has begun, Ctrl-C now keeps it.
+    bar.suspend(|| {
+        eprintln!(
+            "{}: optimising {} variables under {} constraints (up to {} flights); Ctrl-C stops and keeps the best point",
+            p.name,
+            p.spec.variables.len(),
+            p.spec.constraints.len(),
+            p.budget
+        )
+    });
+    let started = std::time::Instant::now();
+    let (spec, method, seed, budget) = (&p.spec, p.method, p.seed, p.budget);
+    let design = &mut p.design;
+    let mut outcome = p
+        .pool
+        .install(|| run::run(design, spec, method, seed, budget, Some(&INTERRUPTED)));
+    end_bar(&bar);
+    outcome.optimum.overrides = p.overrides.clone();
+    (outcome, started.elapsed().as_secs_f64())
+}
+
+/// The record, the history, the optimised problem and the optimum's flight, written together.
+fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandError> {
+    let (p_opt, v_opt) = p.design.problem_at(&outcome.x).map_err(CommandError::Run)?;
+    let flight = flight::fly_with(&p_opt, &FlyOptions::default())
+        .map_err(|e| CommandError::Run(e.to_string()))?;
+    let section = html::section("Optimum", &optimum_rows(&outcome.optimum));
+    let (mut outputs, s) = flight_outputs(
+        &p_opt.name,
+        &flight,
+        &problem_sha256(&v_opt),
+        &p.overrides,
+        &section,
+        &[
+            ("optimum.json", "the optimiser's record: status and why, design, constraints, KKT, noise, verification"),
+            ("history.csv", "one row per SQP iterate"),
+            ("problem_optimised.json", "the problem with the optimum applied (runs with ascent simulate)"),
+        ],
+    )?;
+    outputs.add(
+        "optimum.json",
+        report::json_bytes(&outcome.optimum).map_err(|e| encode_error(&e))?,
+    );
+    outputs.add(
+        "history.csv",
+        tables::csv_bytes(&outcome.history).map_err(|e| encode_error(&e))?,
+    );
+    outputs.add(
+        "problem_optimised.json",
+        report::json_bytes(&v_opt).map_err(|e| encode_error(&e))?,
+    );
+    commit(outputs, &p.dir)?;
+    Ok(s)
+}
+
+/// The optimum as rows for the report: status and why, design against bounds, constraints.
+pub fn optimum_rows(o: &Optimum) -> Vec<(String, String)> {
+    let mut rows = vec![
+        (
+            "status".to_string(),
+            format!(
+                "{} ({})",
+                o.status,
+                if o.verified {
+                    "verified"
+                } else {
+                    "not verified"
+                }
+            ),
+        ),
+        ("why".into(), o.reason.clone()),
+        (
+            "method".into(),
+            format!(
+                "{}, {} iterations, {} flights, seed {}",
+                o.method, o.iterations, o.evaluations, o.seed
+            ),
+        ),
+        (
+            format!("objective ({})", o.objective.kind),
+            format!(
+                "{} {}",
+                number(o.objective.value),
+                o.objective.quantity.clone().unwrap_or_default()
+            ),
+        ),
+    ];
+    for b in &o.bounds {
+        let range = format!("{} to {}", number(b.lower), number(b.upper));
+        rows.push((
+            b.path.clone(),
+            match b.active {
+                Some(side) => format!(
+                    "{} ON ITS {} BOUND ({range})",
+                    number(b.value),
+                    side.to_uppercase()
+                ),
+                None => format!("{} ({range})", number(b.value)),
+            },
+        ));
+    }
+    for c in &o.constraints {
+        rows.push((
+            format!("{} {} {}", c.quantity, c.op.symbol(), number(c.bound)),
+            format!(
+                "{} ({}; multiplier {:.3e})",
+                number(c.value),
+                if c.satisfied {
+                    "met within the constraint tolerance"
+                } else {
+                    "VIOLATED"
+                },
+                c.multiplier
+            ),
+        ));
+    }
+    for s in &o.overrides {
+        rows.push((format!("--set {}", s.path), number(s.value)));
+    }
+    rows
+}
+
+/// The console's account of the run.
+fn console(p: &Prepared, o: &Optimum, s: &Summary, wall: f64) -> String {
+    let mut text = vec![format!(
+        "{}: {} ({}verified), {} iterations, {} flights, {wall:.3} s on {} threads",
+        s.name,
+        o.status,
+        if o.verified { "" } else { "not " },
+        o.iterations,
+        o.evaluations,
+        p.pool.current_num_threads()
+    )];
+    text.push(format!("  why: {}", o.reason));
+    text.push(format!(
+        "  objective ({}) = {}",
+        o.objective.kind, o.objective.value
+    ));
+    for b in &o.bounds {
+        text.push(format!(
+            "  {} = {}{}",
+            b.path,
+            b.value,
+            match b.active {
+                Some(side) => format!(
+                    "  ON ITS {} BOUND ({} to {})",
+                    side.to_uppercase(),
+                    b.lower,
+                    b.upper
+                ),
+                None => String::new(),
+            }
+        ));
+    }
+    for c in &o.constraints {
+        text.push(format!(
+            "  {} = {} ({} {}){}",
+            c.quantity,
+            c.value,
+            c.op.symbol(),
+            c.bound,
+            if c.satisfied { "" } else { "  VIOLATED" }
+        ));
+    }
+    text.push(human_summary(s));
+    text.push(format!("  outputs in {}", p.dir.display()));
+    text.join("\n")
+}
+
+/// `ascent optimise`: returns the human summary and the exit code (0 converged and verified, 1
+/// not, 130 interrupted; 2 and 3 as errors).
+pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), CommandError> {
+    let mut p = prepare(file, args)?;
+    let (outcome, wall) = run_optimiser(&mut p);
+    let s = write_outputs(&p, &outcome)?;
+    let code = if outcome.interrupted || interrupted() {
+        EXIT_INTERRUPTED
+    } else if outcome.success {
+        0
+    } else {
+        EXIT_NOT_A_SUCCESS
+    };
+    Ok((console(&p, &outcome.optimum, &s, wall), code))
+}

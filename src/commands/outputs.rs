@@ -1,0 +1,141 @@
+//! What every flown run writes: the summary, the tables, the figures, the KML and the report,
+//! and the few lines a person reads on the console.
+
+use super::{encode_error, CommandError};
+use crate::flight;
+use crate::flight::summary::{self, Setting};
+use crate::report::{self, tables, OutputSet};
+
+/// The files `simulate` writes for a flight.
+pub fn flight_outputs(
+    name: &str,
+    flight: &flight::Flight,
+    sha: &str,
+    overrides: &[Setting],
+    extra_html: &str,
+    extra_files: &[(&str, &str)],
+) -> Result<(OutputSet, summary::Summary), CommandError> {
+    let mut s = summary::summarise(name, flight, sha);
+    s.overrides = overrides.to_vec();
+    let mut out = OutputSet::new();
+    let enc = |e: &dyn std::fmt::Display| encode_error(e);
+    out.add("summary.json", report::json_bytes(&s).map_err(|e| enc(&e))?);
+    out.add(
+        "trajectory.csv",
+        tables::trajectory_csv(&flight.tracker.samples).map_err(|e| enc(&e))?,
+    );
+    out.add(
+        "events.csv",
+        tables::csv_bytes(&tables::event_rows(flight)).map_err(|e| enc(&e))?,
+    );
+    if !flight.tracker.samples.is_empty() {
+        use crate::report::plots;
+        let figures = [
+            (
+                "flight",
+                plots::flight_figure(name, flight),
+                "Characteristic curves, ground track and the altitude profile with the events",
+            ),
+            (
+                "atmosphere",
+                plots::atmosphere_figure(name, flight),
+                "The atmosphere along the flight",
+            ),
+            (
+                "launcher",
+                plots::launcher_figure(name, flight),
+                "The launcher: thrust, mass, Mach number, drag",
+            ),
+        ];
+        for (file, fig, _) in &figures {
+            out.add(
+                format!("{file}.svg"),
+                plots::render_svg(fig).map_err(|e| enc(&e))?.into_bytes(),
+            );
+            out.add(
+                format!("{file}.png"),
+                plots::render_png(fig).map_err(|e| enc(&e))?,
+            );
+        }
+        out.add(
+            "ground_track.kml",
+            crate::report::kml::kml(name, flight).into_bytes(),
+        );
+        let list: Vec<(String, &str)> = figures
+            .iter()
+            .map(|(f, _, c)| (format!("{f}.svg"), *c))
+            .collect();
+        let refs: Vec<(&str, &str)> = list.iter().map(|(f, c)| (f.as_str(), *c)).collect();
+        let mut files: Vec<(&str, &str)> = vec![
+            ("summary.json", "the flight's figures"),
+            (
+                "trajectory.csv",
+                "the trajectory, one row per output interval and per event",
+            ),
+            ("events.csv", "one row per event"),
+            (
+                "ground_track.kml",
+                "the ground track (opens in Google Earth)",
+            ),
+        ];
+        files.extend_from_slice(extra_files);
+        out.add(
+            "report.html",
+            crate::report::html::report(&s, &refs, &files, extra_html).into_bytes(),
+        );
+    }
+    Ok((out, s))
+}
+
+/// A few lines for a person.
+pub fn human_summary(s: &summary::Summary) -> String {
+    let km = |m: Option<f64>| m.map_or("-".to_string(), |v| format!("{:.3} km", v / 1000.0));
+    let mut lines = vec![
+        format!("{}: {}", s.name, s.status),
+        format!(
+            "  apogee {} at {} s, downrange {}",
+            km(s.apogee_altitude_m),
+            s.apogee_time_s.map_or("-".into(), |t| format!("{t:.2}")),
+            km(s.apogee_downrange_m)
+        ),
+        format!(
+            "  max q {} kPa, max Mach {}, max axial load {} g",
+            s.max_dynamic_pressure_pa
+                .map_or("-".into(), |q| format!("{:.2}", q / 1000.0)),
+            s.max_mach.map_or("-".into(), |m| format!("{m:.3}")),
+            s.max_axial_load_g.map_or("-".into(), |g| format!("{g:.2}")),
+        ),
+    ];
+    for e in s
+        .events
+        .iter()
+        .filter(|e| e.name.ends_with("burnout") || e.name.ends_with("separation"))
+    {
+        lines.push(format!(
+            "  {:<24} t = {:>8.2} s  h = {:>9.3} km  v = {:>8.1} m/s",
+            e.name,
+            e.time_s,
+            e.altitude_m / 1000.0,
+            e.speed_m_s
+        ));
+    }
+    if let Some(t) = s.impact_time_s {
+        lines.push(format!(
+            "  impact at {t:.2} s, downrange {}",
+            km(s.impact_downrange_m)
+        ));
+    }
+    let o = &s.orbit;
+    if o.eccentricity < 1.0 && o.perigee_altitude_m > 0.0 {
+        lines.push(format!(
+            "  orbit {:.1} x {:.1} km, inclination {:.3} deg",
+            o.perigee_altitude_m / 1000.0,
+            o.apogee_altitude_m.unwrap_or(f64::INFINITY) / 1000.0,
+            o.inclination_deg
+        ));
+    }
+    if let Some(m) = &s.message {
+        lines.push(format!("  note: {m}"));
+    }
+    lines.join("\n")
+}

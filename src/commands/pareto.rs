@@ -1,0 +1,308 @@
+//! `ascent pareto`: sweep one input, re-optimising the rest at each point.
+
+use super::optimise::optimise_spec;
+use super::{
+    catch_interrupt, commit, default_out_dir, encode_error, end_bar, interrupted, parse_sets,
+    prepare_out, progress_bar, thread_pool, CommandError, EXIT_INTERRUPTED, EXIT_NOT_A_SUCCESS,
+    INTERRUPTED,
+};
+use crate::optimise::design::DesignProblem;
+use crate::optimise::spec::OptimiseSpec;
+use crate::pareto::{self, Point, SweepSpec};
+use crate::problem::{self, ProblemError, Source};
+use crate::report::plots::{self, SweepPoint};
+use crate::report::{number, OutputSet};
+use std::path::{Path, PathBuf};
+
+/// Options of `ascent pareto`.
+#[derive(Debug, Clone, Default)]
+pub struct ParetoArgs {
+    /// `PATH=FROM:TO:COUNT` (default: the problem's `pareto` section).
+    pub sweep: Option<String>,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Threads.
+    pub threads: Option<usize>,
+    /// `--set` overrides.
+    pub sets: Vec<String>,
+}
+
+/// The sweep of the command line (checked against the problem) or of the file.
+fn sweep_of(
+    name: &str,
+    args: &ParetoArgs,
+    source: &Source,
+    typed: &problem::Problem,
+    value: &serde_json::Value,
+) -> Result<SweepSpec, CommandError> {
+    match (&args.sweep, &typed.pareto) {
+        (Some(s), _) => {
+            let sweep = SweepSpec::parse(s).map_err(CommandError::Input)?;
+            let retype = |v: &serde_json::Value| source.physical_issues(v);
+            let issues = problem::study::check_sweep(&sweep, value, typed, &retype, "--sweep");
+            if issues.is_empty() {
+                Ok(sweep)
+            } else {
+                Err(ProblemError::Invalid {
+                    file: name.to_string(),
+                    issues,
+                }
+                .into())
+            }
+        }
+        (None, Some(p)) => Ok(p.clone()),
+        (None, None) => Err(CommandError::Input(format!(
+            "{name}: no sweep: give --sweep PATH=FROM:TO:COUNT or a `pareto` section"
+        ))),
+    }
+}
+
+/// The objective's name as the files show it.
+fn objective_name(spec: &OptimiseSpec) -> String {
+    match (&spec.objective.maximise, &spec.objective.minimise) {
+        (Some(q), _) | (_, Some(q)) => q.clone(),
+        _ => "sum of squared residuals".into(),
+    }
+}
+
+/// pareto.csv: one row per point; the objective and design only where the point verified.
+fn csv_bytes(
+    spec: &OptimiseSpec,
+    sweep: &SweepSpec,
+    points: &[Point],
+) -> Result<Vec<u8>, CommandError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let free: Vec<&str> = spec
+        .variables
+        .iter()
+        .filter(|v| v.path != sweep.path)
+        .map(|v| v.path.as_str())
+        .collect();
+    let mut header = vec![sweep.path.clone(), objective_name(spec)];
+    header.extend(free.iter().map(|s| s.to_string()));
+    for c in &spec.constraints {
+        header.push(c.quantity.clone());
+        header.push(format!("{}_multiplier", c.quantity));
+    }
+    header.extend(
+        [
+            "status",
+            "verified",
+            "non_dominated",
+            "start",
+            "attempts",
+            "flights",
+        ]
+        .map(String::from),
+    );
+    w.write_record(&header).map_err(|e| encode_error(&e))?;
+    for p in points {
+        let o = &p.optimum;
+        let shown = |x: f64| if p.ok() { x.to_string() } else { String::new() };
+        let mut row = vec![p.value.to_string(), shown(o.objective.value)];
+        row.extend(
+            free.iter()
+                .map(|path| o.design.get(*path).map_or(String::new(), |x| shown(*x))),
+        );
+        for c in &o.constraints {
+            row.push(shown(c.value));
+            row.push(shown(c.multiplier));
+        }
+        row.extend([
+            o.status.clone(),
+            o.verified.to_string(),
+            p.non_dominated.to_string(),
+            p.start.clone(),
+            p.attempts.join("; "),
+            o.evaluations.to_string(),
+        ]);
+        w.write_record(&row).map_err(|e| encode_error(&e))?;
+    }
+    w.into_inner().map_err(|e| encode_error(&e))
+}
+
+/// pareto.md: the table and the picture.
+fn markdown(name: &str, spec: &OptimiseSpec, sweep: &SweepSpec, points: &[Point]) -> String {
+    let objective = objective_name(spec);
+    let mut md = format!(
+        "# Pareto sweep: {objective} against {}\n\nProblem `{name}`; {} points from {} to {}, every other design variable re-optimised at each (warm-started from the neighbour, restarted globally where that failed, then repaired from converged neighbours). {} of {} converged and verified; a point without a verified optimum has no objective.\n\n![Pareto front](pareto.png)\n\n| {} | {objective} | status | non-dominated | start or attempts |\n|---|---|---|---|---|\n",
+        sweep.path,
+        sweep.count,
+        sweep.from,
+        sweep.to,
+        points.iter().filter(|p| p.ok()).count(),
+        points.len(),
+        sweep.path,
+    );
+    for p in points {
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            number(p.value),
+            if p.ok() {
+                number(p.optimum.objective.value)
+            } else {
+                "-".into()
+            },
+            p.optimum.status,
+            if p.non_dominated { "yes" } else { "" },
+            if p.ok() {
+                p.start.clone()
+            } else {
+                p.attempts.join("; ")
+            }
+        ));
+    }
+    md
+}
+
+/// The figure's points: an objective only where the point verified.
+fn figure(name: &str, spec: &OptimiseSpec, sweep: &SweepSpec, points: &[Point]) -> plots::Figure {
+    let objective = objective_name(spec);
+    let sweep_points: Vec<SweepPoint> = points
+        .iter()
+        .map(|p| SweepPoint {
+            swept: p.value,
+            objective: p.ok().then_some(p.optimum.objective.value),
+            non_dominated: p.non_dominated,
+        })
+        .collect();
+    plots::pareto_figure(
+        &format!("{name}: {objective} against {}", sweep.path),
+        &sweep.path,
+        &objective,
+        spec.objective.maximise.is_some(),
+        &sweep_points,
+    )
+}
+
+/// The console's account: the best point, and every point without a verified optimum and why.
+fn console(
+    name: &str,
+    spec: &OptimiseSpec,
+    sweep: &SweepSpec,
+    points: &[Point],
+    wall: f64,
+    threads: usize,
+    dir: &Path,
+) -> String {
+    let objective = objective_name(spec);
+    let ok = points.iter().filter(|p| p.ok()).count();
+    let maximise = spec.objective.maximise.is_some();
+    let best = points.iter().filter(|p| p.ok()).max_by(|a, b| {
+        let (x, y) = (a.optimum.objective.value, b.optimum.objective.value);
+        if maximise {
+            x.total_cmp(&y)
+        } else {
+            y.total_cmp(&x)
+        }
+    });
+    let mut lines = vec![format!(
+        "{name}: {ok} of {} points converged and verified in {wall:.1} s on {threads} threads{}",
+        points.len(),
+        best.map_or(String::new(), |b| format!(
+            "; best {objective} {} at {} = {}",
+            number(b.optimum.objective.value),
+            sweep.path,
+            number(b.value)
+        ))
+    )];
+    for p in points.iter().filter(|p| !p.ok()) {
+        lines.push(format!(
+            "  {} = {}: {} ({}): {}",
+            sweep.path,
+            number(p.value),
+            p.optimum.status,
+            p.attempts.join("; "),
+            p.optimum.reason
+        ));
+    }
+    lines.push(format!("  outputs in {}", dir.display()));
+    lines.join("\n")
+}
+
+/// `ascent pareto`: returns the human summary and the exit code: 0 when the sweep completed
+/// with at least one verified point (infeasible points are a result of a trade study, named on
+/// the console and in the files), 1 when no point verified, 130 when interrupted.
+pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandError> {
+    let name = file.display().to_string();
+    let overrides = parse_sets(&args.sets)?;
+    let source = Source::file(file);
+    let (typed, value) = problem::load_from(&source, file, &overrides)?;
+    let spec = optimise_spec(&name, &typed)?;
+    let sweep = sweep_of(&name, args, &source, &typed, &value)?;
+    let invalid = |issues| {
+        CommandError::from(ProblemError::Invalid {
+            file: name.clone(),
+            issues,
+        })
+    };
+    DesignProblem::new(value.clone(), source.clone(), &spec).map_err(invalid)?;
+    let pool = thread_pool(args.threads)?;
+    let dir = prepare_out(
+        &args
+            .out
+            .clone()
+            .unwrap_or_else(|| default_out_dir(file, "pareto")),
+    )?;
+    let bar = progress_bar(sweep.count as u64, "points");
+    catch_interrupt();
+    bar.suspend(|| {
+        eprintln!(
+            "{name}: sweeping {} over {} points from {} to {}; Ctrl-C stops and keeps the points done",
+            sweep.path, sweep.count, sweep.from, sweep.to
+        )
+    });
+    let started = std::time::Instant::now();
+    let points = pool
+        .install(|| {
+            pareto::sweep(
+                &value,
+                &source,
+                &spec,
+                &sweep,
+                &|| bar.inc(1),
+                Some(&INTERRUPTED),
+            )
+        })
+        .map_err(invalid)?;
+    end_bar(&bar);
+    let wall = started.elapsed().as_secs_f64();
+    let fig = figure(&name, &spec, &sweep, &points);
+    let mut outputs = OutputSet::new();
+    outputs.add("pareto.csv", csv_bytes(&spec, &sweep, &points)?);
+    outputs.add(
+        "pareto.svg",
+        plots::render_svg(&fig)
+            .map_err(|e| encode_error(&e))?
+            .into_bytes(),
+    );
+    outputs.add(
+        "pareto.png",
+        plots::render_png(&fig).map_err(|e| encode_error(&e))?,
+    );
+    outputs.add(
+        "pareto.md",
+        markdown(&name, &spec, &sweep, &points).into_bytes(),
+    );
+    commit(outputs, &dir)?;
+    let ok = points.iter().filter(|p| p.ok()).count();
+    let code = if interrupted() {
+        EXIT_INTERRUPTED
+    } else if ok == 0 {
+        EXIT_NOT_A_SUCCESS
+    } else {
+        0
+    };
+    Ok((
+        console(
+            &name,
+            &spec,
+            &sweep,
+            &points,
+            wall,
+            pool.current_num_threads(),
+            &dir,
+        ),
+        code,
+    ))
+}
