@@ -2,7 +2,7 @@
 //!
 //! # Source
 //! WGS84 defining constants (EPSG:7030; NIMA TR8350.2); the formulas are the standard geodesy ones,
-//! re-derived and checked in `shared/data/models.md` §2.1 and §3.
+//! re-derived and checked in `docs/sources/model_derivations.md` §2.1 and §3.
 
 use serde::{Deserialize, Serialize};
 
@@ -37,7 +37,7 @@ pub enum EarthShape {
 impl EarthShape {
     /// Radius of the surface at geocentric latitude `delta_rad`, m.
     ///
-    /// Exact form (models.md §3.1): R = a sqrt((1 - e^2) / (1 - e^2 cos^2 delta)).
+    /// Exact form (docs/sources/model_derivations.md §3.1): R = a sqrt((1 - e^2) / (1 - e^2 cos^2 delta)).
     #[inline]
     pub fn radius_m(self, delta_rad: f64) -> f64 {
         match self {
@@ -107,7 +107,7 @@ pub struct Geocentric {
     pub longitude_rad: f64,
 }
 
-/// Geodetic latitude and height to geocentric radius and latitude (models.md §3.2).
+/// Geodetic latitude and height to geocentric radius and latitude (docs/sources/model_derivations.md §3.2).
 ///
 /// N = a / sqrt(1 - e^2 sin^2 phi), X = (N + h) cos phi, Z = (N (1 - e^2) + h) sin phi,
 /// r = sqrt(X^2 + Z^2), delta = atan2(Z, X).
@@ -120,6 +120,17 @@ pub fn geodetic_to_geocentric(latitude_rad: f64, longitude_rad: f64, height_m: f
         radius_m: x.hypot(z),
         latitude_rad: z.atan2(x),
         longitude_rad,
+    }
+}
+
+/// A longitude in (-180, 180] deg: files and figures show longitudes wrapped (the state keeps its
+/// own unwrapped angle, which the equations need continuous).
+pub fn wrap_longitude_deg(longitude_deg: f64) -> f64 {
+    let w = (longitude_deg + 180.0).rem_euclid(360.0) - 180.0;
+    if w == -180.0 {
+        180.0
+    } else {
+        w
     }
 }
 

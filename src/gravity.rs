@@ -1,9 +1,9 @@
 //! Zonal gravity: spherical, J2, and J2-J4, in Tewari's radial and latitudinal components.
 //!
-//! Potential (standard sign convention, models.md §2.2):
+//! Potential (standard sign convention, docs/sources/model_derivations.md §2.2):
 //! U = (mu/r) [1 - sum_{n=2..4} J_n (Re/r)^n P_n(sin delta)], with J2 > 0, J3 < 0, J4 < 0.
 //!
-//! Components (models.md §2.3, verified against finite differences of U), with s = sin delta,
+//! Components (docs/sources/model_derivations.md §2.3, verified against finite differences of U), with s = sin delta,
 //! c = cos delta, x = Re/r:
 //!
 //! g_c = (mu/r^2) [1 - 3/2 J2 x^2 (3 s^2 - 1) - 2 J3 x^3 s (5 s^2 - 3)
@@ -39,7 +39,7 @@ pub enum GravityConstants {
     /// EGM96 values: J2 = 1.0826267e-3, J3 = -2.53266e-6, J4 = -1.61962e-6.
     Egm96,
     /// Tewari's book values, for replication of the paper only: J3 and J4 have the wrong sign and are
-    /// ten times too small (models.md §2.2).
+    /// ten times too small (docs/sources/model_derivations.md §2.2).
     Tewari,
 }
 
@@ -81,7 +81,7 @@ impl Gravity {
     ///
     /// g_c is positive toward the centre; g_delta is the northward component (negative in the
     /// northern hemisphere). The J3 term is written with s multiplied in, so there is no 0/0 at the
-    /// equator (models.md §2.3).
+    /// equator (docs/sources/model_derivations.md §2.3).
     #[inline]
     pub fn components(&self, r_m: f64, delta_rad: f64) -> (f64, f64) {
         let (s, c) = delta_rad.sin_cos();

@@ -45,7 +45,7 @@ pub enum Pointing {
         heading_rad: f64,
     },
     /// At angles from the velocity: t = cos e cos m u_v + sin e cos m u_phi + sin m u_A
-    /// (models.md §1.1, the seed's Eq. 14).
+    /// (docs/sources/model_derivations.md §1.1, the seed's Eq. 14).
     Relative {
         /// epsilon, in the vertical plane toward up, rad.
         epsilon_rad: f64,

@@ -68,7 +68,7 @@ fn hybrid_is_continuous_at_86_km_and_matches_the_1962_shape_above() {
     assert!(rel(below.density_kg_m3, above.density_kg_m3) < 1e-9);
     assert!((below.temperature_k - above.temperature_k).abs() < 1e-6);
     // Above 86 km the 1976-based hybrid sits below Tewari's (which is 16.6 % dense at 86 km,
-    // models.md §4.4) by about that offset, inherited upward: check the ratio stays 1.1-1.4 to 150 km.
+    // docs/sources/model_derivations.md §4.4) by about that offset, inherited upward: check the ratio stays 1.1-1.4 to 150 km.
     let t = TewariAtmosphere::new();
     for h in [100e3, 120e3, 150e3] {
         let ratio = t.at(h).density_kg_m3 / a.at(h).density_kg_m3;
@@ -78,7 +78,7 @@ fn hybrid_is_continuous_at_86_km_and_matches_the_1962_shape_above() {
 
 #[test]
 fn tewari_base_values_match_the_regression_table() {
-    // models.md §4.3: base pressure and density of every layer, to the 6 figures given.
+    // docs/sources/model_derivations.md §4.3: base pressure and density of every layer, to the 6 figures given.
     let expected: [(f64, f64); 22] = [
         (1.01325e+05, 1.22523e+00),
         (2.26887e+04, 3.64896e-01),

@@ -1,4 +1,4 @@
-//! Gravity against the gradient of its own potential; the Earth's shape against models.md §3.
+//! Gravity against the gradient of its own potential; the Earth's shape against docs/sources/model_derivations.md §3.
 
 use ascent::earth::{self, EarthShape};
 use ascent::gravity::{Gravity, GravityConstants, GravityModel};
@@ -49,7 +49,7 @@ fn gravity_signs_and_magnitudes() {
     let (g_c, g_d) = g.components(earth::EQUATORIAL_RADIUS_M, 0.0);
     // Equatorial surface attraction (no centrifugal term): about 9.814 m/s^2.
     assert!((g_c - 9.8144).abs() < 2e-3, "{g_c}");
-    // North of the equator the latitudinal component pulls toward it (negative, models.md §1.1).
+    // North of the equator the latitudinal component pulls toward it (negative, docs/sources/model_derivations.md §1.1).
     let (_, g_north) = g.components(earth::EQUATORIAL_RADIUS_M, 0.5);
     assert!(g_north < 0.0);
     assert!(g_d.abs() < 1e-4, "J3 only at the equator: {g_d}");
@@ -57,7 +57,7 @@ fn gravity_signs_and_magnitudes() {
     let s = Gravity::new(GravityModel::Spherical, GravityConstants::Wgs84);
     let r = 7.0e6;
     assert_eq!(s.components(r, 0.3), (s.mu_m3_s2 / (r * r), 0.0));
-    // Tewari's book values differ from WGS84 by about 6.3e-5 m/s^2 at 200 km, 31.25 deg (models.md §2.2).
+    // Tewari's book values differ from WGS84 by about 6.3e-5 m/s^2 at 200 km, 31.25 deg (docs/sources/model_derivations.md §2.2).
     let t = Gravity::new(GravityModel::J2J4, GravityConstants::Tewari);
     let (a, _) = g.components(earth::EQUATORIAL_RADIUS_M + 200e3, 31.25_f64.to_radians());
     let (b, _) = t.components(earth::EQUATORIAL_RADIUS_M + 200e3, 31.25_f64.to_radians());
@@ -88,7 +88,7 @@ proptest! {
 
 #[test]
 fn geodetic_to_geocentric_matches_the_site_table() {
-    // models.md §3.2.
+    // docs/sources/model_derivations.md §3.2.
     let u = earth::geodetic_to_geocentric(
         31.251944_f64.to_radians(),
         131.081944_f64.to_radians(),
@@ -128,7 +128,7 @@ fn geocentric_to_geodetic_inverts() {
 
 #[test]
 fn seed_approximation_error_is_26_9_m_at_45_deg() {
-    // models.md §3.1: high by at most (3/8) f^2 a = 26.9 m, near 45 deg.
+    // docs/sources/model_derivations.md §3.1: high by at most (3/8) f^2 a = 26.9 m, near 45 deg.
     let mut worst = (0.0, 0.0);
     for i in 0..=9000 {
         let d = (i as f64 * 0.01).to_radians();

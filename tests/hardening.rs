@@ -147,6 +147,8 @@ fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
         ],
         "Ctrl-C stops",
     );
+    // Each point is a ~0.3 s optimisation: let a few finish, so there is something to keep.
+    std::thread::sleep(std::time::Duration::from_millis(1500));
     let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "{status:?}");
     let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");

@@ -39,7 +39,7 @@ fn simulate_draws_every_figure() {
     for (name, series, size) in [
         ("flight", 7, (1400, 1800)),
         ("atmosphere", 4, (1400, 1100)),
-        ("launcher", 4, (1400, 1100)),
+        ("launcher", 6, (1400, 1200)),
     ] {
         let lines = svg_polylines(&out.join(format!("{name}.svg")));
         assert!(

@@ -56,7 +56,7 @@ fn rk4_at_a_small_step_agrees_with_dormand_prince() {
     assert!(((t_rk - t_dp) / t_dp).abs() < 1e-3, "{t_rk} vs {t_dp}");
 }
 
-/// shared/data/aerobee150a_reference_runs.md: an independent implementation of the same models,
+/// docs/sources/aerobee150a_reference_runs.md: an independent implementation of the same models,
 /// with linear Cd tables as it has them. Tolerances: about twice what ascent achieves, which is
 /// the references' rounding for the apogee (3 decimals of a km) and about three times it for the
 /// times (2 decimals of a second).
@@ -244,7 +244,8 @@ fn simulate_writes_summary_trajectory_and_events() {
         "time_s",
         "radius_m",
         "altitude_m",
-        "latitude_deg",
+        "geocentric_latitude_deg",
+        "geodetic_latitude_deg",
         "longitude_deg",
         "speed_m_s",
         "flight_path_angle_deg",
@@ -286,7 +287,7 @@ fn simulate_writes_summary_trajectory_and_events() {
     assert_eq!(s["status"], "impact");
     let traj = std::fs::read_to_string(out.join("trajectory.csv")).expect("trajectory");
     let header = traj.lines().next().expect("header");
-    assert!(header.starts_with("time_s,radius_m,altitude_m,latitude_deg,longitude_deg,downrange_m,speed_m_s,flight_path_angle_deg,azimuth_deg,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,axial_load_g"), "{header}");
+    assert!(header.starts_with("time_s,radius_m,altitude_m,geocentric_latitude_deg,geodetic_latitude_deg,longitude_deg,downrange_m,speed_m_s,flight_path_angle_deg,azimuth_deg,mass_kg,thrust_n,drag_n,mach,dynamic_pressure_pa,axial_load_g,non_gravitational_acceleration_m_s2"), "{header}");
     assert!(header.split(',').any(|c| c == "stage"));
     // One row a second plus the event rows.
     let rows = traj.lines().count() - 1;

@@ -5,7 +5,7 @@
 //!   Tewari's 21-layer table from 86 to 2000 km, hydrostatically integrated with inverse-square
 //!   gravity from the 1976 values at 86 km, so that pressure, density and temperature are continuous.
 //! - [`TewariAtmosphere`] (`tewari`): the paper's 21-layer routine reproduced exactly, for comparison
-//!   with the paper (models.md §4.1-4.3, including its known deviations, §4.4).
+//!   with the paper (docs/sources/model_derivations.md §4.1-4.3, including its known deviations, §4.4).
 //! - `vacuum`: no air at all.
 //!
 //! # Behaviour out of range

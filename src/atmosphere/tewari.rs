@@ -1,9 +1,9 @@
-//! Tewari's 21-layer hybrid standard atmosphere, reproduced exactly (models.md §4.1-4.2).
+//! Tewari's 21-layer hybrid standard atmosphere, reproduced exactly (docs/sources/model_derivations.md §4.1-4.2).
 //!
 //! # Source
 //! Tewari, *Atmospheric and Space Flight Dynamics* (2007), routine `atmosphere.m`, as transcribed in
-//! `Zagil3112/FlightProfile` `Matlab/atmosphere.m` and `tewariAtmosphere.m` (models.md §4.1); the
-//! isothermal in-layer formula uses `(h + Z_i)` (the `tewariAtmosphere.m` form, models.md §4.2).
+//! `Zagil3112/FlightProfile` `Matlab/atmosphere.m` and `tewariAtmosphere.m` (docs/sources/model_derivations.md §4.1); the
+//! isothermal in-layer formula uses `(h + Z_i)` (the `tewariAtmosphere.m` form, docs/sources/model_derivations.md §4.2).
 //!
 //! Gravity is linearised, g = g0 (1 - B z), B = 2/re. In a gradient layer (LR != 0):
 //! C1 = 1 + B (T_i/LR_i - Z_i), C2 = C1 g0 / (R LR_i), T_M = T_i + LR_i (h - Z_i),
@@ -37,7 +37,7 @@ const fn row(base_km: f64, t: f64, lapse: f64, m: f64) -> Layer1962 {
     }
 }
 
-/// The 21 layers and the 2000 km top (models.md §4.1, R).
+/// The 21 layers and the 2000 km top (docs/sources/model_derivations.md §4.1, R).
 pub(crate) const TABLE: [Layer1962; 22] = [
     row(0.0, 288.15, -6.5e-3, 28.964),
     row(11.0191, 216.65, 0.0, 28.964),
@@ -86,7 +86,7 @@ impl Default for TewariAtmosphere {
 }
 
 impl TewariAtmosphere {
-    /// Propagate the base values layer by layer (models.md §4.2, "base propagation").
+    /// Propagate the base values layer by layer (docs/sources/model_derivations.md §4.2, "base propagation").
     pub fn new() -> Self {
         let mut pressure = [0.0; 22];
         let mut density = [0.0; 22];

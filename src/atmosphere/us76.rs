@@ -2,7 +2,7 @@
 //!
 //! # Source
 //! *U.S. Standard Atmosphere, 1976*, NOAA-S/T 76-1562 (NASA-TM-X-74335): constants and layers as in
-//! models.md §4.5 (R* = 8314.32 J/(kmol K), M0 = 28.9644, g0 = 9.80665 m/s^2, r0 = 6,356,766 m).
+//! docs/sources/model_derivations.md §4.5 (R* = 8314.32 J/(kmol K), M0 = 28.9644, g0 = 9.80665 m/s^2, r0 = 6,356,766 m).
 //!
 //! Below 86 km (geopotential H = r0 Z / (r0 + Z), eqs. 18, 23, 33a-b):
 //! T_M = T_b + L_b (H - H_b);
@@ -11,7 +11,7 @@
 //! a = sqrt(gamma R* T_M / M0), gamma = 1.4.
 //!
 //! Above 86 km the molecular-scale temperature runs linearly in geometric altitude between the
-//! tabulated bases of the 21-layer table (models.md §4.1, the US 1962 segments; within 0.05 K of the
+//! tabulated bases of the 21-layer table (docs/sources/model_derivations.md §4.1, the US 1962 segments; within 0.05 K of the
 //! table's own lapse rates), and the hydrostatic equation dP/dz = -P M0 g(z) / (R* T_M) with
 //! inverse-square gravity g = g0 (r0 / (r0 + z))^2 is integrated exactly in each layer (derivation on
 //! [`hydrostatic_integral`]). It starts from the 1976 pressure at 86 km, so pressure, density and

@@ -22,7 +22,11 @@ pub fn flight_outputs(
     out.add("summary.json", report::json_bytes(&s).map_err(|e| enc(&e))?);
     out.add(
         "trajectory.csv",
-        tables::trajectory_csv(&flight.tracker.samples).map_err(|e| enc(&e))?,
+        tables::trajectory_csv(
+            &flight.tracker.samples,
+            crate::report::plots::has_air(flight),
+        )
+        .map_err(|e| enc(&e))?,
     );
     out.add(
         "events.csv",
@@ -30,23 +34,24 @@ pub fn flight_outputs(
     );
     if !flight.tracker.samples.is_empty() {
         use crate::report::plots;
-        let figures = [
-            (
-                "flight",
-                plots::flight_figure(name, flight),
-                "Characteristic curves, ground track and the altitude profile with the events",
-            ),
-            (
+        let mut figures = vec![(
+            "flight",
+            plots::flight_figure(name, flight),
+            "Characteristic curves, ground track and the altitude profile with the events",
+        )];
+        // A flight that met no air has no atmosphere to draw.
+        if plots::has_air(flight) {
+            figures.push((
                 "atmosphere",
                 plots::atmosphere_figure(name, flight),
                 "The atmosphere along the flight",
-            ),
-            (
-                "launcher",
-                plots::launcher_figure(name, flight),
-                "The launcher: thrust, mass, Mach number, drag",
-            ),
-        ];
+            ));
+        }
+        figures.push((
+            "launcher",
+            plots::launcher_figure(name, flight),
+            "The launcher over its powered flight: thrust, mass, axial load, and in air dynamic pressure, Mach number and drag",
+        ));
         for (file, fig, _) in &figures {
             out.add(
                 format!("{file}.svg"),
@@ -56,6 +61,9 @@ pub fn flight_outputs(
                 format!("{file}.png"),
                 plots::render_png(fig).map_err(|e| enc(&e))?,
             );
+        }
+        if let Some(oem) = crate::report::oem::oem(name, flight) {
+            out.add("ephemeris.oem", oem.into_bytes());
         }
         out.add(
             "ground_track.kml",
@@ -76,6 +84,10 @@ pub fn flight_outputs(
             (
                 "ground_track.kml",
                 "the ground track (opens in Google Earth)",
+            ),
+            (
+                "ephemeris.oem",
+                "the inertial ephemeris, CCSDS OEM (EME2000, km, km/s: GMAT, STK, Orekit)",
             ),
         ];
         files.extend_from_slice(extra_files);
@@ -98,14 +110,21 @@ pub fn human_summary(s: &summary::Summary) -> String {
             s.apogee_time_s.map_or("-".into(), |t| format!("{t:.2}")),
             km(s.apogee_downrange_m)
         ),
-        format!(
-            "  max q {} kPa, max Mach {}, max axial load {} g",
-            s.max_dynamic_pressure_pa
-                .map_or("-".into(), |q| format!("{:.2}", q / 1000.0)),
-            s.max_mach.map_or("-".into(), |m| format!("{m:.3}")),
-            s.max_axial_load_g.map_or("-".into(), |g| format!("{g:.2}")),
-        ),
     ];
+    // What does not apply is left out: a vacuum case has no dynamic pressure or Mach number.
+    let mut loads = Vec::new();
+    if let Some(q) = s.max_dynamic_pressure_pa {
+        loads.push(format!("max q {:.2} kPa", q / 1000.0));
+    }
+    if let Some(m) = s.max_mach {
+        loads.push(format!("max Mach {m:.3}"));
+    }
+    if let Some(g) = s.max_axial_load_g.filter(|g| *g > 0.0) {
+        loads.push(format!("max axial load {g:.2} g"));
+    }
+    if !loads.is_empty() {
+        lines.push(format!("  {}", loads.join(", ")));
+    }
     for e in s
         .events
         .iter()

@@ -3,7 +3,7 @@
 //! The inertial frame here is the one the Earth spins in at the constant rate Omega about its z axis
 //! (see [`super::frames`]); g is the zonal field of [`crate::gravity`], written as a vector,
 //! g = -g_c u_r + g_delta u_north. Free of singularities, it checks the spherical equations
-//! (models.md §1.3) and flies through the poles.
+//! (docs/sources/model_derivations.md §1.3) and flies through the poles.
 
 use crate::gravity::Gravity;
 use nalgebra::{SVector, Vector3};

@@ -51,7 +51,7 @@ impl LocalHorizon {
 }
 
 /// Unit vector of flight-path angle `phi` and heading `a` in local (east, north, up) components:
-/// u_v = (cos phi sin A, cos phi cos A, sin phi) (models.md §1.1).
+/// u_v = (cos phi sin A, cos phi cos A, sin phi) (docs/sources/model_derivations.md §1.1).
 #[inline]
 pub fn direction_enu(phi_rad: f64, heading_rad: f64) -> Vector3<f64> {
     let (sp, cp) = super::trig::sin_cos(phi_rad);

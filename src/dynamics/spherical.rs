@@ -3,7 +3,7 @@
 //!
 //! # Source
 //! Tewari, *Atmospheric and Space Flight Dynamics* (2007), ch. 12, as re-derived and verified
-//! against a Cartesian integration in `shared/data/models.md` §1.2-1.3 (the seed paper's printed forms
+//! against a Cartesian integration in `docs/sources/model_derivations.md` §1.2-1.3 (the seed paper's printed forms
 //! carry OCR and transcription errors, §1.4):
 //!
 //! ```text
@@ -56,7 +56,7 @@ pub const PATH: usize = 7;
 /// Below this speed off the rail, the flight direction is held (phi' = A' = 0), m/s.
 pub const MIN_TURNING_SPEED_M_S: f64 = 1e-3;
 
-/// Non-gravitational specific force resolved on the wind axes (models.md §1.1), m/s^2.
+/// Non-gravitational specific force resolved on the wind axes (docs/sources/model_derivations.md §1.1), m/s^2.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WindAxisForce {
     /// a_v: along the relative velocity.

@@ -41,6 +41,8 @@ impl Environment {
 pub struct Frames {
     /// Epoch as a Julian date (UTC).
     pub epoch_jd: f64,
+    /// The epoch exactly, as given (UTC): for the times written in ephemerides.
+    pub epoch_utc: chrono::DateTime<chrono::Utc>,
     /// Earth rotation angle at the epoch (GMST), rad.
     pub theta0_rad: f64,
     /// J2000 to mean-of-date precession matrix.
@@ -128,20 +130,21 @@ pub struct ModelError {
     pub message: String,
 }
 
-fn parse_epoch(path: &str, text: &str) -> Result<f64, ModelError> {
+fn parse_epoch(path: &str, text: &str) -> Result<(f64, chrono::DateTime<chrono::Utc>), ModelError> {
     let t = chrono::DateTime::parse_from_rfc3339(text).map_err(|e| ModelError {
         path: path.into(),
         message: format!("\"{text}\" is not an RFC 3339 time: {e}"),
     })?;
     let unix = t.timestamp() as f64 + f64::from(t.timestamp_subsec_nanos()) * 1e-9;
-    Ok(frames::julian_date(unix))
+    Ok((frames::julian_date(unix), t.with_timezone(&chrono::Utc)))
 }
 
 impl Frames {
-    /// Frames at a Julian date.
-    pub fn at(epoch_jd: f64) -> Self {
+    /// Frames at an epoch (its Julian date and the time itself).
+    pub fn at(epoch_jd: f64, epoch_utc: chrono::DateTime<chrono::Utc>) -> Self {
         Frames {
             epoch_jd,
+            epoch_utc,
             theta0_rad: frames::gmst_rad(epoch_jd),
             precession: frames::precession_j2000_to_mod(epoch_jd),
         }
@@ -169,11 +172,11 @@ impl Model {
         let mass = vehicle.initial_mass_kg();
         let n_engines = vehicle.engines.len();
         let mut launch_horizon = None;
-        let (epoch_jd, state, on_rail, rail) = match (&p.launch, &p.initial_state) {
+        let ((epoch_jd, epoch_utc), state, on_rail, rail) = match (&p.launch, &p.initial_state) {
             (Some(l), _) => {
                 let jd = parse_epoch("launch.epoch_utc", &l.epoch_utc)?;
                 let (pf, rail, horizon) = launch_state(l);
-                let theta0 = Frames::at(jd).theta0_rad;
+                let theta0 = Frames::at(jd.0, jd.1).theta0_rad;
                 let geocentric = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad + theta0);
                 launch_horizon = Some(LocalHorizon {
                     east: geocentric.from_local(&horizon.east),
@@ -184,7 +187,7 @@ impl Model {
             }
             (None, Some(s)) => {
                 let jd = parse_epoch("initial_state.epoch_utc", &s.epoch_utc)?;
-                let frames = Frames::at(jd);
+                let frames = Frames::at(jd.0, jd.1);
                 let pf =
                     initial_planet_fixed(s, &frames, environment.omega_rad_s, environment.shape)
                         .ok_or_else(|| ModelError {
@@ -218,7 +221,7 @@ impl Model {
         let model = Model {
             env: environment,
             vehicle,
-            frames: Frames::at(epoch_jd),
+            frames: Frames::at(epoch_jd, epoch_utc),
             rail_length_m: rail,
             origin,
             launch_horizon,
@@ -613,7 +616,7 @@ impl Model {
 
 /// The state at the top of the launcher: geodetic site to geocentric, and the launcher's elevation
 /// and azimuth in the geodetic horizon to the geocentric flight-path angle and heading
-/// (models.md §3.2: the plumb line leans by phi_gd - delta toward the equator).
+/// (docs/sources/model_derivations.md §3.2: the plumb line leans by phi_gd - delta toward the equator).
 /// Also returns the geodetic horizon's axes in geocentric local (east, north, up) components.
 fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64, LocalHorizon) {
     let lat_gd = l.latitude_deg.to_radians();
@@ -642,7 +645,7 @@ fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64, LocalHorizon) {
 }
 
 /// The direction at angles epsilon (up, in the vertical plane of `u_v`) and mu (to its right)
-/// from the unit vector `u_v`, local components (models.md §1.1, the seed's Eq. 14):
+/// from the unit vector `u_v`, local components (docs/sources/model_derivations.md §1.1, the seed's Eq. 14):
 /// t = cos e cos m u_v + sin e cos m u_phi + sin m u_A.
 #[inline]
 pub fn relative_direction(u_v: &Vector3<f64>, epsilon_rad: f64, mu_rad: f64) -> Vector3<f64> {

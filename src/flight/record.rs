@@ -13,11 +13,13 @@ pub struct Sample {
     pub time_s: f64,
     /// Geocentric radius, m.
     pub radius_m: f64,
-    /// Altitude above the surface, m.
+    /// Altitude above the ellipsoid along the radius, m.
     pub altitude_m: f64,
     /// Geocentric latitude, deg.
-    pub latitude_deg: f64,
-    /// Longitude, deg.
+    pub geocentric_latitude_deg: f64,
+    /// Geodetic latitude (WGS84), deg: the latitude of maps, KML and the launch input.
+    pub geodetic_latitude_deg: f64,
+    /// Longitude, deg, in (-180, 180].
     pub longitude_deg: f64,
     /// Ground distance from the start, m.
     pub downrange_m: f64,
@@ -39,8 +41,9 @@ pub struct Sample {
     pub dynamic_pressure_pa: f64,
     /// Axial load, g.
     pub axial_load_g: f64,
-    /// Magnitude of the non-gravitational acceleration, m/s^2.
-    pub acceleration_m_s2: f64,
+    /// Magnitude of the non-gravitational acceleration (thrust and aerodynamic forces over the
+    /// mass: what an accelerometer on board reads), m/s^2.
+    pub non_gravitational_acceleration_m_s2: f64,
     /// Lowest attached stage, from 1 (0: the payload alone).
     pub stage: usize,
     /// Ambient pressure, Pa.
@@ -122,12 +125,14 @@ impl Tracker {
     pub fn sample(model: &Model, cfg: &Config, t: f64, y: &SphericalState) -> Sample {
         let (_, f) = model.spherical_rhs(cfg, t, y);
         let air = model.env.atmosphere_at(f.altitude_m);
+        let (geocentric_latitude_deg, geodetic_latitude_deg, longitude_deg) = position_deg(y);
         Sample {
             time_s: t,
             radius_m: y[spherical::R],
             altitude_m: f.altitude_m,
-            latitude_deg: y[spherical::LAT].to_degrees(),
-            longitude_deg: y[spherical::LON].to_degrees(),
+            geocentric_latitude_deg,
+            geodetic_latitude_deg,
+            longitude_deg,
             downrange_m: model.downrange_m(y),
             speed_m_s: y[spherical::SPEED],
             flight_path_angle_deg: y[spherical::FPA].to_degrees(),
@@ -138,7 +143,7 @@ impl Tracker {
             mach: f.mach,
             dynamic_pressure_pa: f.dynamic_pressure_pa,
             axial_load_g: f.axial_load_g,
-            acceleration_m_s2: f.specific_force_enu.norm(),
+            non_gravitational_acceleration_m_s2: f.specific_force_enu.norm(),
             stage: if cfg.lowest < model.vehicle.stages.len() {
                 cfg.lowest + 1
             } else {
@@ -166,12 +171,35 @@ impl Tracker {
                 .offer(-f.axial_load_g, t, f.altitude_m);
         } else {
             self.max_q.offer(f.dynamic_pressure_pa, t, f.altitude_m);
-            self.max_mach.offer(f.mach, t, f.altitude_m);
+            self.max_mach.offer(mach_in_air(f), t, f.altitude_m);
             self.max_axial_load.offer(f.axial_load_g, t, f.altitude_m);
         }
         if self.track_min_altitude {
             self.min_altitude.offer(-f.altitude_m, t, f.altitude_m);
         }
+    }
+}
+
+/// Above this altitude the peak Mach number is not tracked: the air is no longer a continuum and
+/// a Mach number of the orbital speed there means nothing, m.
+pub const MACH_CEILING_M: f64 = 100_000.0;
+
+/// The Mach number where it means something (below [`MACH_CEILING_M`]), else 0.
+/// Geocentric and geodetic latitude and the longitude wrapped to (-180, 180], in degrees.
+pub(crate) fn position_deg(y: &SphericalState) -> (f64, f64, f64) {
+    let geodetic = crate::earth::geocentric_to_geodetic(y[spherical::R], y[spherical::LAT]).0;
+    (
+        y[spherical::LAT].to_degrees(),
+        geodetic.to_degrees(),
+        crate::earth::wrap_longitude_deg(y[spherical::LON].to_degrees()),
+    )
+}
+
+fn mach_in_air(f: &Forces) -> f64 {
+    if f.altitude_m < MACH_CEILING_M {
+        f.mach
+    } else {
+        0.0
     }
 }
 
@@ -313,7 +341,7 @@ impl StepObserver<8> for SegmentObserver<'_> {
         // Which running record each quantity is offered to (descent records after the ascent).
         let quantities: [fn(&Forces) -> f64; 5] = [
             |f| f.dynamic_pressure_pa,
-            |f| f.mach,
+            mach_in_air,
             |f| f.axial_load_g,
             |f| -f.axial_load_g,
             |f| -f.altitude_m,

@@ -23,8 +23,10 @@ pub struct EventRow {
     /// Heading, deg.
     pub azimuth_deg: f64,
     /// Geocentric latitude, deg.
-    pub latitude_deg: f64,
-    /// Longitude, deg.
+    pub geocentric_latitude_deg: f64,
+    /// Geodetic latitude (WGS84), deg.
+    pub geodetic_latitude_deg: f64,
+    /// Longitude, deg, in (-180, 180].
     pub longitude_deg: f64,
     /// Mass after the event, kg.
     pub mass_kg: f64,
@@ -43,8 +45,14 @@ pub fn event_rows(flight: &Flight) -> Vec<EventRow> {
             speed_m_s: e.state[spherical::SPEED],
             flight_path_angle_deg: e.state[spherical::FPA].to_degrees(),
             azimuth_deg: e.state[spherical::HEADING].to_degrees().rem_euclid(360.0),
-            latitude_deg: e.state[spherical::LAT].to_degrees(),
-            longitude_deg: e.state[spherical::LON].to_degrees(),
+            geocentric_latitude_deg: e.state[spherical::LAT].to_degrees(),
+            geodetic_latitude_deg: crate::earth::geocentric_to_geodetic(
+                e.state[spherical::R],
+                e.state[spherical::LAT],
+            )
+            .0
+            .to_degrees(),
+            longitude_deg: crate::earth::wrap_longitude_deg(e.state[spherical::LON].to_degrees()),
             mass_kg: e.state[spherical::MASS],
         })
         .collect()
@@ -74,7 +82,7 @@ pub struct Summary {
     pub max_dynamic_pressure_pa: Option<f64>,
     /// Time of the largest dynamic pressure, s.
     pub max_dynamic_pressure_time_s: Option<f64>,
-    /// Largest Mach number of the ascent.
+    /// Largest Mach number of the ascent below 100 km (above, the air is no continuum).
     pub max_mach: Option<f64>,
     /// Largest axial load of the ascent, g.
     pub max_axial_load_g: Option<f64>,
@@ -132,8 +140,10 @@ pub struct FinalState {
     /// Altitude, m.
     pub altitude_m: f64,
     /// Geocentric latitude, deg.
-    pub latitude_deg: f64,
-    /// Longitude, deg.
+    pub geocentric_latitude_deg: f64,
+    /// Geodetic latitude (WGS84), deg.
+    pub geodetic_latitude_deg: f64,
+    /// Longitude, deg, in (-180, 180].
     pub longitude_deg: f64,
     /// Speed relative to the rotating Earth, m/s.
     pub speed_m_s: f64,
@@ -226,6 +236,12 @@ fn peak(p: &Peak) -> Option<f64> {
     p.value.is_finite().then_some(p.value)
 }
 
+/// A peak of the air's (dynamic pressure, Mach number): none where the flight met no air (a
+/// vacuum case), rather than a zero that reads as a result.
+fn in_air(p: &Peak) -> Option<f64> {
+    peak(p).filter(|v| *v > 0.0)
+}
+
 fn at<'a>(flight: &'a Flight, name: &str) -> Option<&'a EventRecord> {
     flight.event(name)
 }
@@ -263,6 +279,8 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
     let apogee = at(flight, "apogee");
     let impact = at(flight, "impact");
     let tr = &flight.tracker;
+    let (geocentric_latitude_deg, geodetic_latitude_deg, longitude_deg) =
+        super::record::position_deg(y);
     Summary {
         name: name.to_string(),
         status: flight.status.as_str().to_string(),
@@ -272,11 +290,11 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
         apogee_downrange_m: apogee.map(|e| e.downrange_m),
         impact_time_s: impact.map(|e| e.time_s),
         impact_downrange_m: impact.map(|e| e.downrange_m),
-        max_dynamic_pressure_pa: peak(&tr.max_q),
-        max_dynamic_pressure_time_s: peak(&tr.max_q).map(|_| tr.max_q.time_s),
-        max_mach: peak(&tr.max_mach),
+        max_dynamic_pressure_pa: in_air(&tr.max_q),
+        max_dynamic_pressure_time_s: in_air(&tr.max_q).map(|_| tr.max_q.time_s),
+        max_mach: in_air(&tr.max_mach),
         max_axial_load_g: peak(&tr.max_axial_load),
-        descent_max_dynamic_pressure_pa: peak(&tr.descent_max_q),
+        descent_max_dynamic_pressure_pa: in_air(&tr.descent_max_q),
         descent_max_deceleration_g: peak(&tr.descent_max_deceleration),
         coast_min_altitude_m: at(flight, "coast_end")
             .and_then(|_| peak(&tr.min_altitude).map(|v| -v)),
@@ -291,8 +309,9 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
             time_s: flight.final_time_s,
             radius_m: y[spherical::R],
             altitude_m: model.altitude_m(y),
-            latitude_deg: y[spherical::LAT].to_degrees(),
-            longitude_deg: y[spherical::LON].to_degrees(),
+            geocentric_latitude_deg,
+            geodetic_latitude_deg,
+            longitude_deg,
             speed_m_s: y[spherical::SPEED],
             flight_path_angle_deg: y[spherical::FPA].to_degrees(),
             azimuth_deg: y[spherical::HEADING].to_degrees().rem_euclid(360.0),

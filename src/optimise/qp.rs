@@ -3,7 +3,7 @@
 //! min 1/2 d' B d + g' d  s.t.  c_eq + J_eq d = 0,  c_in + J_in d <= 0,  lo <= d <= hi.
 //! In clarabel's form A d + s = b, s in {0}^m_eq x R+^(m_in + 2n): rows [J_eq; J_in; I; -I],
 //! b = [-c_eq; -c_in; hi; -lo]. Its dual z satisfies B d + g + A' z = 0, so z holds the Lagrange
-//! multipliers of L = f + lambda' c directly (`shared/CRATES.md` §1, verified).
+//! multipliers of L = f + lambda' c directly (`docs/sources/crates.md` §1, verified).
 //!
 //! When the linearised constraints are inconsistent, [`solve_elastic`] relaxes them with slacks
 //! penalised in L1 (Gill, Murray & Saunders, SNOPT's elastic mode, SIAM Review 47, 2005).

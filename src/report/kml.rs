@@ -10,7 +10,7 @@ use super::escape;
 
 fn coordinate(radius_m: f64, latitude_rad: f64, longitude_deg: f64) -> String {
     let (lat, h) = earth::geocentric_to_geodetic(radius_m, latitude_rad);
-    let lon = (longitude_deg + 180.0).rem_euclid(360.0) - 180.0;
+    let lon = earth::wrap_longitude_deg(longitude_deg);
     format!("{lon:.6},{:.6},{h:.1}", lat.to_degrees())
 }
 
@@ -26,7 +26,7 @@ pub fn kml(name: &str, flight: &Flight) -> String {
     for s in &flight.tracker.samples {
         out.push_str(&coordinate(
             s.radius_m,
-            s.latitude_deg.to_radians(),
+            s.geocentric_latitude_deg.to_radians(),
             s.longitude_deg,
         ));
         out.push('\n');

@@ -7,6 +7,7 @@
 
 pub mod html;
 pub mod kml;
+pub mod oem;
 pub mod plots;
 pub mod tables;
 

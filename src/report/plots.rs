@@ -8,6 +8,7 @@
 use crate::flight::{Flight, Sample};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One named line.
 #[derive(Debug, Clone)]
@@ -168,8 +169,19 @@ where
                         .label(s.label.as_str())
                         .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2)));
                 } else {
+                    // Segment by segment: a polyline drawn wide is one polygon to the bitmap
+                    // backend, and where the curve runs over itself (ascent over descent) its
+                    // overlapping parts cancel. A non-finite point breaks the line (the seam of
+                    // a wrapped longitude).
+                    let segments = s.points.windows(2).filter_map(|w| {
+                        let ok = |q: &(f64, f64)| {
+                            q.0.is_finite() && q.1.is_finite() && (!p.log_x || q.0 > 0.0)
+                        };
+                        (ok(&w[0]) && ok(&w[1]))
+                            .then(|| PathElement::new(vec![w[0], w[1]], colour.stroke_width(2)))
+                    });
                     chart
-                        .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+                        .draw_series(segments)
                         .map_err(err)?
                         .label(s.label.as_str())
                         .legend(move |(x, y)| {
@@ -178,17 +190,25 @@ where
                 }
             }
             for (i, m) in p.markers.iter().enumerate() {
-                // Labels alternate above and below their point, offset in pixels.
-                let dy = if i % 2 == 0 { -16 } else { 6 };
+                // Labels step through three heights, so that neighbours do not overlap, and sit
+                // to the left of points in the right part of the panel, so that they stay in it.
+                // Near the top of the panel they go below the point, clear of the caption.
+                let top = m.at.1 > y0 + 0.85 * (y1 - y0);
+                let dy = if top {
+                    [6, 20][i % 2]
+                } else {
+                    [-18, 4, -32][i % 3]
+                };
+                let right = m.at.0 > x0 + 0.6 * (x1 - x0);
+                let font = ("sans-serif", 12).into_font().color(&BLACK).pos(Pos::new(
+                    if right { HPos::Right } else { HPos::Left },
+                    VPos::Top,
+                ));
                 chart
                     .draw_series(std::iter::once(
                         EmptyElement::at(m.at)
                             + Circle::new((0, 0), 4, BLACK.filled())
-                            + Text::new(
-                                m.label.clone(),
-                                (6, dy),
-                                ("sans-serif", 12).into_font().color(&BLACK),
-                            ),
+                            + Text::new(m.label.clone(), (if right { -6 } else { 6 }, dy), font),
                     ))
                     .map_err(err)?;
             }
@@ -324,6 +344,29 @@ fn event_markers(
     out.into_iter().map(|(_, m)| m).collect()
 }
 
+/// The ground track, geodetic latitude against longitude in (-180, 180], broken where it crosses
+/// the antimeridian.
+fn ground_track(samples: &[Sample]) -> Series {
+    let mut points = Vec::with_capacity(samples.len());
+    for (i, x) in samples.iter().enumerate() {
+        if i > 0 && (x.longitude_deg - samples[i - 1].longitude_deg).abs() > 180.0 {
+            points.push((f64::NAN, f64::NAN));
+        }
+        points.push((x.longitude_deg, x.geodetic_latitude_deg));
+    }
+    Series {
+        label: "ground track".into(),
+        points,
+        scatter: false,
+        colour: 0,
+    }
+}
+
+/// Whether the flight met any air (a vacuum case has no atmosphere, Mach number or drag to show).
+pub fn has_air(flight: &Flight) -> bool {
+    flight.tracker.samples.iter().any(|x| x.density_kg_m3 > 0.0)
+}
+
 /// Characteristic curves: altitude, speed, acceleration, flight-path angle and azimuth against
 /// time, the ground track, and altitude against downrange with the events marked.
 pub fn flight_figure(name: &str, flight: &Flight) -> Figure {
@@ -362,7 +405,9 @@ pub fn flight_figure(name: &str, flight: &Flight) -> Figure {
                 "Non-gravitational acceleration",
                 "time [s]",
                 "acceleration [m/s^2]",
-                vec![series("acceleration", s, t, |x| x.acceleration_m_s2)],
+                vec![series("acceleration", s, t, |x| {
+                    x.non_gravitational_acceleration_m_s2
+                })],
             ),
             panel(
                 "Flight-path angle",
@@ -381,13 +426,8 @@ pub fn flight_figure(name: &str, flight: &Flight) -> Figure {
             panel(
                 "Ground track",
                 "longitude [deg]",
-                "geocentric latitude [deg]",
-                vec![series(
-                    "ground track",
-                    s,
-                    |x| x.longitude_deg,
-                    |x| x.latitude_deg,
-                )],
+                "geodetic latitude [deg]",
+                vec![ground_track(s)],
             ),
             profile,
         ],
@@ -444,40 +484,69 @@ pub fn atmosphere_figure(name: &str, flight: &Flight) -> Figure {
     }
 }
 
-/// The launcher: thrust, mass, Mach number and drag against time.
+/// The end of the powered flight: the last burnout with a margin (10 % of the powered time, at
+/// least 5 s), or the whole flight if nothing burned out.
+fn powered_end_s(flight: &Flight) -> f64 {
+    flight
+        .events
+        .iter()
+        .filter(|e| e.name.ends_with("burnout"))
+        .map(|e| e.time_s)
+        .fold(None, |a: Option<f64>, t| Some(a.map_or(t, |a| a.max(t))))
+        .map_or(flight.final_time_s, |t| {
+            (t + (0.1 * t).max(5.0)).min(flight.final_time_s)
+        })
+}
+
+/// The launcher over its powered flight: thrust and mass, and in air the Mach number, drag,
+/// dynamic pressure and axial load, against time.
 pub fn launcher_figure(name: &str, flight: &Flight) -> Figure {
-    let s = &flight.tracker.samples;
-    let t = |x: &Sample| x.time_s;
+    let end = powered_end_s(flight);
+    let s: Vec<Sample> = flight
+        .tracker
+        .samples
+        .iter()
+        .copied()
+        .filter(|x| x.time_s <= end)
+        .collect();
+    // (title, axis label, series label, value) of each panel against time.
+    type Quantity = (&'static str, &'static str, &'static str, fn(&Sample) -> f64);
+    let mut quantities: Vec<Quantity> = vec![
+        ("Thrust", "thrust [kN]", "thrust", |x| x.thrust_n / 1e3),
+        ("Mass", "mass [kg]", "mass", |x| x.mass_kg),
+        ("Axial load", "axial load [g]", "axial load", |x| {
+            x.axial_load_g
+        }),
+    ];
+    if has_air(flight) {
+        quantities.extend([
+            (
+                "Dynamic pressure",
+                "dynamic pressure [kPa]",
+                "q",
+                (|x: &Sample| x.dynamic_pressure_pa / 1e3) as fn(&Sample) -> f64,
+            ),
+            ("Mach number", "Mach [-]", "Mach", |x| x.mach),
+            ("Drag", "drag [kN]", "drag", |x| x.drag_n / 1e3),
+        ]);
+    }
+    let panels: Vec<Panel> = quantities
+        .into_iter()
+        .map(|(title, axis, label, f)| {
+            panel(
+                title,
+                "time [s]",
+                axis,
+                vec![series(label, &s, |x| x.time_s, f)],
+            )
+        })
+        .collect();
+    let rows = panels.len().div_ceil(2) as u32;
     Figure {
-        title: format!("{name}: launcher"),
-        panels: vec![
-            panel(
-                "Thrust",
-                "time [s]",
-                "thrust [kN]",
-                vec![series("thrust", s, t, |x| x.thrust_n / 1e3)],
-            ),
-            panel(
-                "Mass",
-                "time [s]",
-                "mass [kg]",
-                vec![series("mass", s, t, |x| x.mass_kg)],
-            ),
-            panel(
-                "Mach number",
-                "time [s]",
-                "Mach [-]",
-                vec![series("Mach", s, t, |x| x.mach)],
-            ),
-            panel(
-                "Drag",
-                "time [s]",
-                "drag [kN]",
-                vec![series("drag", s, t, |x| x.drag_n / 1e3)],
-            ),
-        ],
+        title: format!("{name}: launcher, powered flight (to {end:.0} s)"),
+        panels,
         columns: 2,
-        size: (1400, 1100),
+        size: (1400, 380 * rows + 60),
     }
 }
 

@@ -15,7 +15,42 @@ pub fn csv_bytes<T: Serialize>(rows: &[T]) -> Result<Vec<u8>, csv::Error> {
         .map_err(|e| csv::Error::from(std::io::Error::other(e.to_string())))
 }
 
-/// `trajectory.csv`.
-pub fn trajectory_csv(samples: &[Sample]) -> Result<Vec<u8>, csv::Error> {
-    csv_bytes(samples)
+/// The columns of `trajectory.csv` that describe the air: left out of a flight that met none.
+pub const AIR_COLUMNS: [&str; 8] = [
+    "drag_n",
+    "mach",
+    "dynamic_pressure_pa",
+    "pressure_pa",
+    "temperature_k",
+    "density_kg_m3",
+    "speed_of_sound_m_s",
+    "axial_load_g",
+];
+
+/// `trajectory.csv`: every field of [`Sample`]; with `air` false (a flight that met no air) the
+/// air's columns are left out, except the axial load (thrust acts in vacuum too).
+pub fn trajectory_csv(samples: &[Sample], air: bool) -> Result<Vec<u8>, csv::Error> {
+    if air {
+        return csv_bytes(samples);
+    }
+    let keep = |name: &str| name == "axial_load_g" || !AIR_COLUMNS.contains(&name);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header_done = false;
+    for sample in samples {
+        let v = serde_json::to_value(sample).map_err(|e| std::io::Error::other(e.to_string()))?;
+        let fields: Vec<(String, String)> = v
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(k, _)| keep(k))
+            .map(|(k, x)| (k.clone(), x.to_string()))
+            .collect();
+        if !header_done {
+            w.write_record(fields.iter().map(|f| f.0.as_str()))?;
+            header_done = true;
+        }
+        w.write_record(fields.iter().map(|f| f.1.as_str()))?;
+    }
+    w.into_inner()
+        .map_err(|e| csv::Error::from(std::io::Error::other(e.to_string())))
 }
