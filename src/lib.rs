@@ -6,12 +6,14 @@
 
 pub mod aero;
 pub mod atmosphere;
+pub mod batch;
 pub mod commands;
 pub mod dynamics;
 pub mod earth;
 pub mod flight;
 pub mod gravity;
 pub mod integrate;
+pub mod montecarlo;
 pub mod optimise;
 pub mod orbit;
 pub mod pareto;
@@ -19,3 +21,4 @@ pub mod problem;
 pub mod propulsion;
 pub mod report;
 pub mod vehicle;
+pub mod wind;

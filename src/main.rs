@@ -48,6 +48,28 @@ enum Command {
         #[arg(long, default_value_t = 1.0)]
         step_km: f64,
     },
+    /// Fly a problem under its dispersions: samples.csv, statistics.json, footprint.kml,
+    /// figures and report.html.
+    #[command(alias = "mc")]
+    Montecarlo {
+        /// The problem file (JSON) with a `dispersions` section.
+        problem: PathBuf,
+        /// Samples (default: the problem's montecarlo.samples, else 1000).
+        #[arg(long)]
+        samples: Option<usize>,
+        /// Seed of the draws (default: the problem's montecarlo.seed, else 1).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Output directory (default results/<problem stem>/montecarlo/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a number: --set path=value (repeatable).
+        #[arg(long)]
+        set: Vec<String>,
+    },
     /// Optimise a problem's design: optimum.json, history.csv, problem_optimised.json and the
     /// optimum's flight.
     #[command(alias = "optimize")]
@@ -198,6 +220,23 @@ fn main() -> ExitCode {
                 sets: set,
             };
             finish(commands::pareto(&problem, &args))
+        }
+        Command::Montecarlo {
+            problem,
+            samples,
+            seed,
+            out,
+            threads,
+            set,
+        } => {
+            let args = commands::MonteCarloArgs {
+                samples,
+                seed,
+                out,
+                threads,
+                sets: set,
+            };
+            finish(commands::montecarlo(&problem, &args))
         }
         Command::Gallery { root } => finish(commands::gallery(root.as_deref())),
         Command::Simulate { problem, out, set } => finish(

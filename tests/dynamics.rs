@@ -78,12 +78,13 @@ fn fly_both(
     (r_s, r_c)
 }
 
-#[test]
-fn powered_ascent_agrees_with_the_cartesian_formulation() {
-    // The Aerobee's sustainer burning, drag on, J2-J4, rotating Earth: 45 s of powered flight from
-    // 2 km at 500 m/s, and a thrust held in a fixed local attitude too.
-    let p = load("aerobee150a.json");
-    let (model, mut cfg, _) = Model::new(&p).expect("model");
+/// The Aerobee's sustainer burning off the rail at 2 km, at `speed` m/s and path angle `fpa_deg`.
+fn sustainer_burning(
+    p: &problem::Problem,
+    speed: f64,
+    fpa_deg: f64,
+) -> (Model, Config, SphericalState) {
+    let (model, mut cfg, _) = Model::new(p).expect("model");
     cfg.on_rail = false;
     cfg.lowest = 1;
     cfg.ignited_at = vec![None, Some(0.0)];
@@ -92,12 +93,21 @@ fn powered_ascent_agrees_with_the_cartesian_formulation() {
         model.env.shape.radius_m(delta) + 2_000.0,
         delta,
         -1.3,
-        500.0,
-        75_f64.to_radians(),
+        speed,
+        fpa_deg.to_radians(),
         80_f64.to_radians(),
         600.0,
         0.0,
     ]);
+    (model, cfg, y0)
+}
+
+#[test]
+fn powered_ascent_agrees_with_the_cartesian_formulation() {
+    // The Aerobee's sustainer burning, drag on, J2-J4, rotating Earth: 45 s of powered flight from
+    // 2 km at 500 m/s, and a thrust held in a fixed local attitude too.
+    let p = load("aerobee150a.json");
+    let (model, cfg, y0) = sustainer_burning(&p, 500.0, 75.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();
     assert!(d < 1.0, "powered ascent differs by {d} m");
@@ -112,24 +122,30 @@ fn thrust_off_the_velocity_agrees_with_the_cartesian_formulation() {
     p.vehicle.stages[1].thrust_direction.mode = problem::ThrustMode::Relative;
     p.vehicle.stages[1].thrust_direction.epsilon_deg = 8.0;
     p.vehicle.stages[1].thrust_direction.mu_deg = -5.0;
-    let (model, mut cfg, _) = Model::new(&p).expect("model");
-    cfg.on_rail = false;
-    cfg.lowest = 1;
-    cfg.ignited_at = vec![None, Some(0.0)];
-    let delta = 37.6_f64.to_radians();
-    let y0 = SphericalState::from([
-        model.env.shape.radius_m(delta) + 2_000.0,
-        delta,
-        -1.3,
-        500.0,
-        60_f64.to_radians(),
-        80_f64.to_radians(),
-        600.0,
-        0.0,
-    ]);
+    let (model, cfg, y0) = sustainer_burning(&p, 500.0, 60.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();
     assert!(d < 1e-2, "thrust at epsilon, mu: {d} m");
+}
+
+#[test]
+fn powered_ascent_in_a_wind_agrees_with_the_cartesian_formulation() {
+    // Drag and a weathercocking thrust axis on the air-relative velocity, through a sheared
+    // profile, in both formulations.
+    let mut p = load("aerobee150a.json");
+    p.environment.wind = Some(problem::Wind {
+        speed_m_s: Some(problem::OneOrMany::Many(vec![4.0, 15.0, 30.0])),
+        from_deg: Some(problem::OneOrMany::Many(vec![250.0, 300.0, 20.0])),
+        altitude_m: Some(vec![0.0, 5_000.0, 15_000.0]),
+        file: None,
+        scale: 1.0,
+        notes: Vec::new(),
+        loaded: None,
+    });
+    let (model, cfg, y0) = sustainer_burning(&p, 300.0, 75.0);
+    let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
+    let d = (r_s - r_c).norm();
+    assert!(d < 1e-2, "powered ascent in wind differs by {d} m");
 }
 
 #[test]

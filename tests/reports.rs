@@ -63,7 +63,12 @@ fn simulate_draws_every_figure() {
         .descendants()
         .filter(|n| n.tag_name().name() == "Placemark")
         .count();
-    assert_eq!(placemarks, 1 + 11, "the track and one placemark per event");
+    assert_eq!(
+        placemarks,
+        1 + 11 + 1,
+        "the track, one placemark per event and one per landing (the booster)"
+    );
+    assert!(kml.contains("booster lands"));
     let coords = doc
         .descendants()
         .find(|n| n.tag_name().name() == "coordinates")

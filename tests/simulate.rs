@@ -293,8 +293,10 @@ fn simulate_writes_summary_trajectory_and_events() {
     let rows = traj.lines().count() - 1;
     assert!((480..520).contains(&rows), "{rows} rows");
     let events = std::fs::read_to_string(out.join("events.csv")).expect("events");
-    assert_eq!(events.lines().count(), 12);
+    // The header, 11 events and the booster's landing.
+    assert_eq!(events.lines().count(), 13);
     assert!(events.contains("booster_separation,2.5,"));
+    assert!(events.contains("booster_impact,"));
     // No temporary files left behind.
     assert_no_temp_files(&out);
 }

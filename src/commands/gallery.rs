@@ -1,6 +1,8 @@
 //! `ascent gallery`: regenerate the committed outputs of the canonical runs.
 
-use super::{optimise, pareto, simulate, CommandError, OptimiseArgs, ParetoArgs};
+use super::{
+    montecarlo, optimise, pareto, simulate, CommandError, MonteCarloArgs, OptimiseArgs, ParetoArgs,
+};
 use std::path::{Path, PathBuf};
 
 /// The checkout whose `problems/` and `results/` the gallery uses: `root` if given, else the
@@ -31,7 +33,8 @@ fn checkout(root: Option<&Path>) -> Result<PathBuf, CommandError> {
 }
 
 /// Regenerate `results/` of the checkout: the Aerobee reconstruction, the leo_cubesat optimum
-/// and its Pareto sweep of payload against launch elevation, the SS-520-5 flight, the SS-520-4
+/// and its Pareto sweep of payload against launch elevation, the Monte Carlos of the Aerobee and
+/// of the leo_cubesat optimum, the SS-520-5 flight, the SS-520-4
 /// and two-stage SS-520 checks and the reference orbit. The exit code is the worst of the runs'.
 pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
     let root = checkout(root)?;
@@ -55,6 +58,20 @@ pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
     let (text, c) = pareto(&problem("leo_cubesat"), &args)?;
     lines.push(text);
     code = code.max(c);
+    // The Monte Carlos: the Aerobee as written, and the leo_cubesat optimum just found.
+    let optimum = out("leo_cubesat", "optimise").join("problem_optimised.json");
+    for (name, file) in [
+        ("aerobee150a", problem("aerobee150a")),
+        ("leo_cubesat", optimum),
+    ] {
+        let args = MonteCarloArgs {
+            out: Some(out(name, "montecarlo")),
+            ..Default::default()
+        };
+        let (text, c) = montecarlo(&file, &args)?;
+        lines.push(text);
+        code = code.max(c);
+    }
     for name in ["ss520_5", "ss520_4", "ss520_sounding", "orbit_leo"] {
         let (text, ok) = simulate(&problem(name), Some(&out(name, "simulate")), &[])?;
         lines.push(text);

@@ -10,6 +10,7 @@
 
 mod atmosphere;
 mod gallery;
+mod montecarlo;
 mod optimise;
 mod outputs;
 mod pareto;
@@ -17,6 +18,7 @@ mod simulate;
 
 pub use atmosphere::atmosphere;
 pub use gallery::gallery;
+pub use montecarlo::{montecarlo, MonteCarloArgs};
 pub use optimise::{optimise, OptimiseArgs};
 pub use outputs::{flight_outputs, human_summary};
 pub use pareto::{pareto, ParetoArgs};

@@ -11,6 +11,7 @@
 //! Triggers: every ignition and separation waits for a named event plus a delay (see
 //! [`crate::problem::Trigger`]); when an event happens, what waits for it is scheduled.
 
+pub mod bodies;
 pub mod model;
 pub mod record;
 mod run;
@@ -122,6 +123,8 @@ pub struct Flight {
     pub model: Model,
     /// The problem's `stop.orbit_floor_m`.
     pub orbit_floor_m: f64,
+    /// Where the bodies that left it came down (with [`FlyOptions::drops`]).
+    pub landings: Vec<bodies::Landing>,
 }
 
 impl Flight {
@@ -143,6 +146,8 @@ pub struct FlyOptions {
     /// Coast after insertion as `stop.coast_orbits` says (false: stop at insertion; the optimiser
     /// does so when nothing it reads depends on the coast).
     pub coast: bool,
+    /// Fly every spent stage and jettisoned part to the ground ([`bodies`]).
+    pub drops: bool,
 }
 
 impl Default for FlyOptions {
@@ -152,6 +157,7 @@ impl Default for FlyOptions {
             tolerance_factor: 1.0,
             track_min_altitude: false,
             coast: true,
+            drops: true,
         }
     }
 }
@@ -165,7 +171,43 @@ pub fn fly(problem: &Problem) -> Result<Flight, ModelError> {
 /// integration of the phase up to the next of them, until a stop.
 pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, ModelError> {
     let (model, cfg, y0) = Model::new(problem)?;
-    let mut run = run::Run::start(&model, problem, options, cfg, y0);
+    let mut flight = fly_configured(model, problem, options, cfg, (0.0, y0));
+    if options.drops {
+        let drops = std::mem::take(&mut flight.1);
+        flight.0.landings = bodies::land_all(&flight.0, &drops, problem);
+    }
+    Ok(flight.0)
+}
+
+/// Fly the payload-alone vehicle of `model` from `(t0, y0)` (a falling body).
+fn fly_from(
+    model: Model,
+    problem: &Problem,
+    options: &FlyOptions,
+    start: (f64, SphericalState),
+) -> Flight {
+    let cfg = Config {
+        lowest: 0,
+        ignited_at: Vec::new(),
+        on_rail: false,
+        axis: None,
+        aero: model.vehicle.payload_aero,
+        air_layer: None,
+        cd_piece: None,
+    };
+    fly_configured(model, problem, options, cfg, start).0
+}
+
+/// Alternate between the actions due and the integration of the phase up to the next of them,
+/// until a stop; the flight and the bodies that left it.
+fn fly_configured(
+    model: Model,
+    problem: &Problem,
+    options: &FlyOptions,
+    cfg: Config,
+    start: (f64, SphericalState),
+) -> (Flight, Vec<run::Drop>) {
+    let mut run = run::Run::start(&model, problem, options, cfg, start);
     let status = loop {
         if let Some(status) = run.act_on_due() {
             break status;
@@ -183,8 +225,9 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
             }
         }
     };
-    let parts = run.finish();
-    Ok(Flight {
+    let mut parts = run.finish();
+    let drops = std::mem::take(&mut parts.drops);
+    let flight = Flight {
         status,
         message: parts.message,
         events: parts.events,
@@ -195,5 +238,7 @@ pub fn fly_with(problem: &Problem, options: &FlyOptions) -> Result<Flight, Model
         stats: parts.stats,
         model,
         orbit_floor_m: problem.stop.orbit_floor_m,
-    })
+        landings: Vec::new(),
+    };
+    (flight, drops)
 }

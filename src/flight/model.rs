@@ -11,6 +11,7 @@ use crate::gravity::{Gravity, MU_EARTH_M3_S2};
 use crate::orbit;
 use crate::problem::{self, Problem};
 use crate::vehicle::{Aero, Attitude, Pointing, Vehicle};
+use crate::wind::WindProfile;
 use nalgebra::{Matrix3, Vector3};
 
 /// The environment of a flight.
@@ -26,6 +27,8 @@ pub struct Environment {
     pub omega_rad_s: f64,
     /// Altitudes where the atmosphere's temperature profile has a corner (flight events), m.
     pub kinks_m: Vec<f64>,
+    /// The wind (`None`: still air, or no air to move).
+    pub wind: Option<WindProfile>,
 }
 
 impl Environment {
@@ -166,6 +169,10 @@ impl Model {
             } else {
                 0.0
             },
+            wind: match env.atmosphere {
+                crate::atmosphere::AtmosphereKind::Vacuum => None,
+                _ => env.wind.as_ref().and_then(problem::Wind::profile),
+            },
         };
         let vehicle =
             Vehicle::new(&p.vehicle).map_err(|(path, message)| ModelError { path, message })?;
@@ -258,10 +265,38 @@ impl Model {
     pub fn mach(&self, cfg: &Config, y: &SphericalState) -> f64 {
         let altitude = self.altitude_m(y);
         let air = self.env.atmosphere.air(altitude, cfg.air_layer);
+        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+        let (_, speed) = self.air_relative(altitude, &u_v, y[spherical::SPEED]);
         if air.speed_of_sound_m_s > 0.0 {
-            y[spherical::SPEED] / air.speed_of_sound_m_s
+            speed / air.speed_of_sound_m_s
         } else {
             0.0
+        }
+    }
+
+    /// The direction (local east, north, up) and speed of flight relative to the air, for a
+    /// vehicle at `altitude` moving over the ground in the unit direction `u_v` at `speed`: the
+    /// ground-relative velocity less the wind's. In still air (or at rest in calm air) `u_v`.
+    #[inline]
+    pub fn air_relative(
+        &self,
+        altitude: f64,
+        u_v: &Vector3<f64>,
+        speed: f64,
+    ) -> (Vector3<f64>, f64) {
+        let Some(w) = &self.env.wind else {
+            return (*u_v, speed);
+        };
+        let (e, n) = w.at(altitude);
+        if e == 0.0 && n == 0.0 {
+            return (*u_v, speed);
+        }
+        let v = u_v * speed - Vector3::new(e, n, 0.0);
+        let s = v.norm();
+        if s > 0.0 {
+            (v / s, s)
+        } else {
+            (*u_v, 0.0)
         }
     }
 
@@ -384,10 +419,13 @@ impl Model {
         speed: f64,
         mass_kg: f64,
     ) -> Forces {
-        let a = self.aerodynamics_and_thrust(cfg, t, altitude, speed);
+        // Drag and Mach act on the velocity relative to the air; off the rail, an axis along
+        // the velocity lies along that one (zero angle of attack: weathercocking).
+        let (u_air, air_speed) = self.air_relative(altitude, u_v, speed);
+        let a = self.aerodynamics_and_thrust(cfg, t, altitude, air_speed);
         let (thrust, drag, mach, q, mdot) = (a.thrust_n, a.drag_n, a.mach, a.q_pa, a.mdot_kg_s);
-        let axis = self.axis_enu(cfg, t, delta, lon, u_v);
-        let f = (axis * thrust - u_v * drag) / mass_kg;
+        let axis = self.axis_enu(cfg, t, delta, lon, if cfg.on_rail { u_v } else { &u_air });
+        let f = (axis * thrust - u_air * drag) / mass_kg;
         Forces {
             specific_force_enu: f,
             mass_flow_kg_s: mdot,
@@ -395,7 +433,7 @@ impl Model {
             drag_n: drag,
             mach,
             dynamic_pressure_pa: q,
-            axial_load_g: (thrust - drag * axis.dot(u_v)) / (mass_kg * STANDARD_GRAVITY_M_S2),
+            axial_load_g: (thrust - drag * axis.dot(&u_air)) / (mass_kg * STANDARD_GRAVITY_M_S2),
             altitude_m: altitude,
         }
     }
@@ -453,11 +491,13 @@ impl Model {
     /// [`Model::spherical_rhs`] gives them, without the equations of motion, and without the
     /// direction of flight where the body axis lies along it.
     pub fn loads(&self, cfg: &Config, t: f64, y: &SphericalState) -> Forces {
-        let along_velocity = cfg.on_rail
-            || matches!(
-                self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing),
-                None | Some(Pointing::Velocity)
-            );
+        // (In wind the axis and the drag part from the ground-relative direction.)
+        let along_velocity = self.env.wind.is_none()
+            && (cfg.on_rail
+                || matches!(
+                    self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing),
+                    None | Some(Pointing::Velocity)
+                ));
         if !along_velocity {
             return self.spherical_rhs(cfg, t, y).1;
         }

@@ -49,6 +49,22 @@ pub struct Parts {
     pub tracker: Tracker,
     pub stats: Stats,
     pub message: Option<String>,
+    pub drops: Vec<Drop>,
+}
+
+/// A body that left the vehicle: a spent stage or a jettisoned part, as it left.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drop {
+    /// The stage's or part's name.
+    pub name: String,
+    /// When it left, s.
+    pub time_s: f64,
+    /// The state it left with (its own mass in `MASS`).
+    pub state: SphericalState,
+    /// Its drag: the stage's power-off table and area; `None` for a part (the default Cd).
+    pub aero: Option<crate::vehicle::Aero>,
+    /// The reference area of the configuration it left, m^2.
+    pub parent_area_m2: f64,
 }
 
 /// A flight in progress.
@@ -78,16 +94,18 @@ pub struct Run<'m> {
     crossed: Option<(StateEvent, bool)>,
     crossed_table: Option<usize>,
     message: Option<String>,
+    drops: Vec<Drop>,
 }
 
 impl<'m> Run<'m> {
-    /// Everything at lift-off (or the start): tolerances, the waiting actions, the first event.
+    /// Everything at lift-off (or the start, at `t0`): tolerances, the waiting actions, the
+    /// first event.
     pub fn start(
         model: &'m Model,
         problem: &'m Problem,
         options: &FlyOptions,
         cfg: Config,
-        y0: SphericalState,
+        (t0, y0): (f64, SphericalState),
     ) -> Self {
         let ig = &problem.integrator;
         let rtol = ig.rtol * options.tolerance_factor;
@@ -131,7 +149,7 @@ impl<'m> Run<'m> {
             model,
             problem,
             cfg,
-            t: 0.0,
+            t: t0,
             y: y0,
             events: Vec::new(),
             seq: Sequencer::default(),
@@ -155,10 +173,11 @@ impl<'m> Run<'m> {
             crossed: None,
             crossed_table: None,
             message: None,
+            drops: Vec::new(),
         };
         run.wait_for_triggers();
         let launcher = model
-            .horizon_inertial(0.0, y0[spherical::LAT], y0[spherical::LON])
+            .horizon_inertial(t0, y0[spherical::LAT], y0[spherical::LON])
             .from_local(&frames::direction_enu(
                 y0[spherical::FPA],
                 y0[spherical::HEADING],
@@ -168,7 +187,7 @@ impl<'m> Run<'m> {
         run.record(if launched { "liftoff" } else { "start" });
         if !launched {
             // Triggers on lift-off count from the start of a given-state flight.
-            run.seq.fired("liftoff", 0.0);
+            run.seq.fired("liftoff", t0);
         }
         run
     }
@@ -194,6 +213,19 @@ impl<'m> Run<'m> {
         if let Some(p) = &self.problem.sequence.pitch_over {
             self.seq.schedule(p.time_s, Action::PitchOver);
         }
+    }
+
+    /// Keep the body of `mass_kg` leaving now (before the vehicle's mass drops).
+    fn drop_body(&mut self, name: &str, mass_kg: f64, aero: Option<crate::vehicle::Aero>) {
+        let mut state = self.y;
+        state[spherical::MASS] = mass_kg;
+        self.drops.push(Drop {
+            name: name.to_string(),
+            time_s: self.t,
+            state,
+            aero,
+            parent_area_m2: self.cfg.aero.area_m2,
+        });
     }
 
     /// Record event `name` now and schedule what waits for it.
@@ -274,6 +306,7 @@ impl<'m> Run<'m> {
             Action::Separate(s) => self.separate(s)?,
             Action::Jettison(j) => {
                 let jet = &v.jettisons[j];
+                self.drop_body(&jet.name, jet.mass_kg, None);
                 self.y[spherical::MASS] -= jet.mass_kg;
                 self.cfg.aero = jet.aero.apply(self.cfg.aero);
                 self.record(&format!("{}_jettison", jet.name));
@@ -343,6 +376,8 @@ impl<'m> Run<'m> {
             self.cfg.ignited_at[e] = None;
         }
         let inherited = self.model.axis_inertial(&self.cfg, self.t, &self.y);
+        let own = v.stages[s].aero;
+        self.drop_body(&v.stages[s].name, dropped, Some(own));
         self.y[spherical::MASS] -= dropped;
         self.cfg.lowest += 1;
         self.enter_stage(inherited);
@@ -701,6 +736,7 @@ impl<'m> Run<'m> {
             tracker: self.tracker,
             stats: self.stats,
             message: self.message,
+            drops: self.drops,
         }
     }
 }

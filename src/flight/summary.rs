@@ -34,9 +34,14 @@ pub struct EventRow {
 
 /// The events of a flight as rows.
 pub fn event_rows(flight: &Flight) -> Vec<EventRow> {
-    flight
+    let mut all: Vec<&crate::flight::EventRecord> = flight
         .events
         .iter()
+        .chain(flight.landings.iter().map(|l| &l.event))
+        .collect();
+    // The landings among the flight's own events, in time order (a stable sort keeps ties).
+    all.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    all.into_iter()
         .map(|e| EventRow {
             name: e.name.clone(),
             time_s: e.time_s,
@@ -56,6 +61,53 @@ pub fn event_rows(flight: &Flight) -> Vec<EventRow> {
             mass_kg: e.state[spherical::MASS],
         })
         .collect()
+}
+
+/// Look a quantity up: in the summary (as JSON) first, then among the problem's inputs.
+pub fn quantity(
+    summary: &serde_json::Value,
+    problem: &serde_json::Value,
+    name: &str,
+) -> Option<f64> {
+    crate::problem::paths::get_number(summary, name)
+        .or_else(|_| crate::problem::paths::get_number(problem, name))
+        .ok()
+}
+
+/// Where a body that left the vehicle came down.
+#[derive(Debug, Clone, Serialize)]
+pub struct LandingRow {
+    /// The stage's or part's name.
+    pub name: String,
+    /// Its mass, kg.
+    pub mass_kg: f64,
+    /// When it left, s.
+    pub release_time_s: f64,
+    /// `impact`, or how its fall ended otherwise.
+    pub status: String,
+    /// Impact time, s.
+    pub time_s: f64,
+    /// Geodetic latitude of the impact, deg.
+    pub geodetic_latitude_deg: f64,
+    /// Longitude of the impact, deg.
+    pub longitude_deg: f64,
+    /// Downrange of the impact, m.
+    pub downrange_m: f64,
+}
+
+impl LandingRow {
+    fn of(l: &crate::flight::bodies::Landing) -> Self {
+        LandingRow {
+            name: l.name.clone(),
+            mass_kg: l.mass_kg,
+            release_time_s: l.release_time_s,
+            status: l.status.as_str().to_string(),
+            time_s: l.time_s,
+            geodetic_latitude_deg: l.geodetic_latitude_deg,
+            longitude_deg: l.longitude_deg,
+            downrange_m: l.downrange_m,
+        }
+    }
 }
 
 /// The whole summary.
@@ -100,8 +152,11 @@ pub struct Summary {
     pub initial_mass_kg: f64,
     /// Payload mass, kg.
     pub payload_mass_kg: f64,
-    /// Every event.
+    /// Every event (with the landings of the bodies that left).
     pub events: Vec<EventRow>,
+    /// Where the spent stages and jettisoned parts came down.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub landings: Vec<LandingRow>,
     /// The state where the flight ended.
     pub final_state: FinalState,
     /// Osculating elements at the final state (J2000 axes).
@@ -305,6 +360,7 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
             .map_or(y[spherical::MASS], |e| e.state[spherical::MASS]),
         payload_mass_kg: model.vehicle.payload_mass_kg,
         events: event_rows(flight),
+        landings: flight.landings.iter().map(LandingRow::of).collect(),
         final_state: FinalState {
             time_s: flight.final_time_s,
             radius_m: y[spherical::R],

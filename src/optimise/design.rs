@@ -5,11 +5,12 @@ use super::nlp::{EvalError, Kind, Nlp, Point};
 use super::spec::{Constraint, Op, OptimiseSpec};
 use crate::flight::summary::{self, Summary};
 use crate::flight::{self, FlyOptions};
+use crate::problem::variants::Variants;
 use crate::problem::{paths, study, Issue, Problem, Source};
 use indicatif::ProgressBar;
 use serde_json::Value;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// The objective as the optimisers minimise it.
 #[derive(Debug, Clone)]
@@ -41,13 +42,8 @@ pub struct Measured {
 /// The design problem.
 pub struct DesignProblem {
     base: Value,
-    /// The base without its study sections: what each flight is typed from.
-    flight_base: Value,
-    /// JSON pointers of the variables.
-    pointers: Vec<String>,
-    /// Copies of `flight_base` to write designs into, one per thread at work: a flight's
-    /// problem is typed from one without cloning the tree.
-    scratch: Mutex<Vec<Value>>,
+    /// The designs' problem trees (the base without its study sections, a design written in).
+    variants: Variants,
     source: Arc<Source>,
     /// Variable paths.
     pub paths: Vec<String>,
@@ -79,12 +75,7 @@ pub fn needs_coast(quantity: &str) -> bool {
         || quantity.contains("in_orbit")
 }
 
-/// Look a quantity up: in the summary first, then among the problem's inputs.
-pub fn quantity(summary: &Value, problem: &Value, name: &str) -> Option<f64> {
-    paths::get_number(summary, name)
-        .or_else(|_| paths::get_number(problem, name))
-        .ok()
-}
+pub use crate::flight::summary::quantity;
 
 fn quantity_exists(summary: &Value, problem: &Value, name: &str) -> bool {
     let pointer = |v: &Value| {
@@ -152,23 +143,13 @@ impl DesignProblem {
             Goal::Quantity { name, .. } => needs_coast(name),
             Goal::Fit(terms) => terms.iter().any(|(q, _, _)| needs_coast(q)),
         } || spec.constraints.iter().any(|c| needs_coast(&c.quantity));
-        let mut flight_base = base.clone();
-        if let Some(o) = flight_base.as_object_mut() {
-            o.remove("optimise");
-            o.remove("pareto");
-        }
-        let pointers = spec
-            .variables
-            .iter()
-            .map(|v| v.path.split('.').map(|s| format!("/{s}")).collect())
-            .collect();
+        let paths: Vec<String> = spec.variables.iter().map(|v| v.path.clone()).collect();
+        let variants = Variants::new(&base, &paths);
         Ok(DesignProblem {
-            flight_base,
-            pointers,
-            scratch: Mutex::new(Vec::new()),
+            variants,
             base,
             source,
-            paths: spec.variables.iter().map(|v| v.path.clone()).collect(),
+            paths,
             lower: spec.variables.iter().map(|v| v.lower).collect(),
             upper: spec.variables.iter().map(|v| v.upper).collect(),
             kinds,
@@ -223,30 +204,12 @@ impl DesignProblem {
         x: &[f64],
         f: impl FnOnce(&Value) -> Result<R, EvalError>,
     ) -> Result<R, EvalError> {
-        let mut v = self
-            .scratch
-            .lock()
-            .ok()
-            .and_then(|mut pool| pool.pop())
-            .unwrap_or_else(|| self.flight_base.clone());
-        let mut written = Ok(());
-        for ((pointer, path), &xi) in self.pointers.iter().zip(&self.paths).zip(x) {
-            match (paths::json_number(xi), v.pointer_mut(pointer)) {
-                (Some(n), Some(slot)) => *slot = Value::Number(n),
-                _ => {
-                    written = Err(EvalError(format!(
-                        "the design {} cannot be written: {path} = {xi}",
-                        self.describe(x)
-                    )));
-                    break;
-                }
-            }
-        }
-        let out = written.and_then(|()| f(&v));
-        if let Ok(mut pool) = self.scratch.lock() {
-            pool.push(v);
-        }
-        out
+        self.variants.with(x, f).unwrap_or_else(|(path, xi)| {
+            Err(EvalError(format!(
+                "the design {} cannot be written: {path} = {xi}",
+                self.describe(x)
+            )))
+        })
     }
 
     /// Type, fly and summarise the problem tree `v` of design `x`.
@@ -267,6 +230,7 @@ impl DesignProblem {
             record,
             tolerance_factor,
             coast: self.coast || record,
+            drops: record,
             ..Default::default()
         };
         let f = flight::fly_with(&p, &options).map_err(|e| {

@@ -5,10 +5,12 @@
 //! the failing field), then [`validate`], which reports every out-of-range or inconsistent value at
 //! once.
 
+pub mod dispersion;
 pub mod paths;
 pub mod study;
 mod types;
 pub mod validate;
+pub mod variants;
 pub mod variation;
 
 pub use types::*;
@@ -133,6 +135,9 @@ pub fn apply_overrides(
     Ok(())
 }
 
+/// The sections a flight does not read: the studies run on a problem.
+pub const STUDY_SECTIONS: &[&str] = &["optimise", "pareto", "dispersions", "montecarlo"];
+
 /// Where a problem came from: its name in messages and the folder its relative files are read
 /// from, with the files read so far (each is read once however often the problem is re-typed, as
 /// the optimiser does for every design).
@@ -141,7 +146,10 @@ pub struct Source {
     name: String,
     dir: Option<PathBuf>,
     motors: Mutex<BTreeMap<MotorKey, MotorResult>>,
+    winds: Mutex<BTreeMap<PathBuf, WindResult>>,
 }
+
+type WindResult = Result<Arc<[Vec<f64>; 3]>, String>;
 
 type MotorResult = Result<Arc<MotorCurve>, MotorFileError>;
 /// A motor file read: its path, the motor picked and the unit given.
@@ -157,6 +165,7 @@ impl Source {
                     .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
             ),
             motors: Mutex::default(),
+            winds: Mutex::default(),
         })
     }
 
@@ -212,9 +221,43 @@ impl Source {
         read
     }
 
+    /// A wind profile file's columns (read once per path).
+    fn wind_file(&self, file: &str) -> WindResult {
+        let path = self.resolve(file);
+        let mut cache = self.winds.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(hit) = cache.get(&path) {
+            return hit.clone();
+        }
+        let read = std::fs::read_to_string(&path)
+            .map_err(|e| format!("cannot be read ({e}; looked for {})", path.display()))
+            .and_then(|text| {
+                crate::wind::read_csv(&text).map_err(|e| match e.line {
+                    Some(n) => format!("line {n}: {}", e.message),
+                    None => e.message,
+                })
+            })
+            .map(Arc::new);
+        cache.insert(path, read.clone());
+        read
+    }
+
     /// Read the files a typed problem names into it; the issues of those that cannot be read.
     fn load_files(&self, p: &mut Problem) -> Vec<Issue> {
         let mut issues = Vec::new();
+        if let Some(w) = &mut p.environment.wind {
+            if let Some(f) = &w.file {
+                match self.wind_file(f) {
+                    Ok(cols) => w.loaded = Some(cols),
+                    Err(err) => issues.push(Issue {
+                        path: "environment.wind.file".into(),
+                        found: format!("\"{f}\""),
+                        allowed: format!(
+                            "a readable wind profile (altitude_m,speed_m_s,from_deg): {err}"
+                        ),
+                    }),
+                }
+            }
+        }
         for (si, s) in p.vehicle.stages.iter_mut().enumerate() {
             for (ei, e) in s.engines.iter_mut().enumerate() {
                 if let Some(f) = &e.thrust_file {
@@ -237,8 +280,9 @@ impl Source {
     pub fn physical_issues(&self, value: &Value) -> Vec<Issue> {
         let mut v = value.clone();
         if let Some(o) = v.as_object_mut() {
-            o.remove("optimise");
-            o.remove("pareto");
+            for section in STUDY_SECTIONS {
+                o.remove(*section);
+            }
         }
         match self.problem(&v) {
             Ok(_) => Vec::new(),
@@ -265,6 +309,15 @@ impl Source {
         }
         if let Some(sweep) = &problem.pareto {
             issues.extend(study::check_sweep(sweep, value, problem, &retype, "pareto"));
+        }
+        issues.extend(dispersion::check_dispersions(
+            &problem.dispersions,
+            value,
+            problem,
+            &retype,
+        ));
+        if let Some(mc) = &problem.montecarlo {
+            issues.extend(dispersion::check_montecarlo(mc));
         }
         issues
     }

@@ -61,6 +61,12 @@ pub struct Problem {
     /// The sweep of `ascent pareto` (run there; checked by every command).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pareto: Option<super::study::SweepSpec>,
+    /// What varies from flight to flight (`ascent montecarlo`; checked by every command).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dispersions: Vec<super::dispersion::Dispersion>,
+    /// How the Monte Carlo runs and what a flight must reach.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub montecarlo: Option<super::dispersion::MonteCarloSpec>,
 }
 
 /// A launch site and launcher.
@@ -156,6 +162,86 @@ pub struct Environment {
     /// Whether the Earth rotates (default true).
     #[serde(default = "default_true")]
     pub earth_rotation: bool,
+    /// The wind (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<Wind>,
+}
+
+/// A number or a list of numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum OneOrMany {
+    /// One number.
+    One(f64),
+    /// A list.
+    Many(Vec<f64>),
+}
+
+/// The wind: constant (`speed_m_s` and `from_deg` numbers), a profile (`altitude_m`,
+/// `speed_m_s` and `from_deg` lists) or a profile file (`file`). Directions are meteorological:
+/// where it blows from, clockwise from north.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Wind {
+    /// Speed (constant) or speeds (profile), m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_s: Option<OneOrMany>,
+    /// Direction blown from, deg clockwise from north (a number or one per altitude).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_deg: Option<OneOrMany>,
+    /// Altitudes of a profile, m, strictly increasing.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude_m: Option<Vec<f64>>,
+    /// A profile CSV (`altitude_m,speed_m_s,from_deg`); a relative path is taken from the problem
+    /// file's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Multiplies every speed (default 1; a number dispersions can vary).
+    #[serde(default = "default_one")]
+    pub scale: f64,
+    /// Free text: where the wind comes from.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+    /// The profile file's columns once read (altitude, speed, direction).
+    #[serde(skip)]
+    pub loaded: Option<Arc<[Vec<f64>; 3]>>,
+}
+
+impl Wind {
+    /// The profile this wind describes (a file's once loaded); `None` when it is incomplete
+    /// (validation says why).
+    pub fn profile(&self) -> Option<crate::wind::WindProfile> {
+        use crate::wind::WindProfile;
+        let calm = |v: &[f64]| v.iter().all(|&x| x == 0.0);
+        let still = self.scale == 0.0
+            || match (&self.speed_m_s, &self.loaded) {
+                (Some(OneOrMany::One(v)), _) => *v == 0.0,
+                (Some(OneOrMany::Many(v)), _) => calm(v),
+                (None, Some(cols)) => calm(&cols[1]),
+                _ => false,
+            };
+        if still {
+            // Still air: no wind to evaluate (the flight is the still-air one exactly).
+            return None;
+        }
+        match (
+            &self.speed_m_s,
+            &self.from_deg,
+            &self.altitude_m,
+            &self.loaded,
+        ) {
+            (Some(OneOrMany::One(v)), Some(OneOrMany::One(d)), None, None) => {
+                Some(WindProfile::constant(*v, *d, self.scale))
+            }
+            (Some(OneOrMany::Many(v)), Some(OneOrMany::Many(d)), Some(h), None) => {
+                Some(WindProfile::table(h, v, d, self.scale))
+            }
+            (None, None, None, Some(cols)) => {
+                Some(WindProfile::table(&cols[0], &cols[1], &cols[2], self.scale))
+            }
+            _ => None,
+        }
+    }
 }
 
 impl Default for Environment {
@@ -166,6 +252,7 @@ impl Default for Environment {
             gravity_constants: GravityConstants::default(),
             earth_shape: EarthShape::default(),
             earth_rotation: true,
+            wind: None,
         }
     }
 }

@@ -78,6 +78,15 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
     if p.name.trim().is_empty() {
         c.push("name", "an empty name", "allowed: any non-empty text");
     }
+    start(&mut c, p);
+    wind(&mut c, p);
+    vehicle(&mut c, p);
+    sequence_integrator_stop(&mut c, p);
+    c.issues
+}
+
+/// The checks of where the flight starts: a launch or a given state.
+fn start(c: &mut Checker, p: &Problem) {
     match (&p.launch, &p.initial_state) {
         (Some(_), Some(_)) => c.push(
             "initial_state",
@@ -116,97 +125,8 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
     if let Some(s) = &p.initial_state {
         c.epoch("initial_state.epoch_utc", &s.epoch_utc);
         match (&s.orbit, &s.planet_fixed) {
-            (Some(o), None) => {
-                c.range(
-                    "initial_state.orbit.eccentricity",
-                    o.eccentricity,
-                    0.0,
-                    0.99,
-                    "",
-                );
-                let perigee = o.semi_major_axis_m * (1.0 - o.eccentricity);
-                if !(o.semi_major_axis_m.is_finite()
-                    && perigee > 6.0e6
-                    && o.semi_major_axis_m < 1e9)
-                {
-                    c.push(
-                        "initial_state.orbit.semi_major_axis_m",
-                        o.semi_major_axis_m,
-                        "allowed: a perigee radius above 6,000 km and a below 1e9 m",
-                    );
-                }
-                c.range(
-                    "initial_state.orbit.inclination_deg",
-                    o.inclination_deg,
-                    0.0,
-                    180.0,
-                    "deg",
-                );
-                c.range(
-                    "initial_state.orbit.raan_deg",
-                    o.raan_deg,
-                    -360.0,
-                    360.0,
-                    "deg",
-                );
-                c.range(
-                    "initial_state.orbit.arg_perigee_deg",
-                    o.arg_perigee_deg,
-                    -360.0,
-                    360.0,
-                    "deg",
-                );
-                c.range(
-                    "initial_state.orbit.true_anomaly_deg",
-                    o.true_anomaly_deg,
-                    -360.0,
-                    360.0,
-                    "deg",
-                );
-            }
-            (None, Some(f)) => {
-                c.range(
-                    "initial_state.planet_fixed.altitude_m",
-                    f.altitude_m,
-                    -500.0,
-                    1e8,
-                    "m",
-                );
-                c.range(
-                    "initial_state.planet_fixed.latitude_deg",
-                    f.latitude_deg,
-                    -90.0,
-                    90.0,
-                    "deg",
-                );
-                c.range(
-                    "initial_state.planet_fixed.longitude_deg",
-                    f.longitude_deg,
-                    -180.0,
-                    360.0,
-                    "deg",
-                );
-                c.positive(
-                    "initial_state.planet_fixed.speed_m_s",
-                    f.speed_m_s,
-                    1e5,
-                    "m/s",
-                );
-                c.range(
-                    "initial_state.planet_fixed.flight_path_angle_deg",
-                    f.flight_path_angle_deg,
-                    -90.0,
-                    90.0,
-                    "deg",
-                );
-                c.range(
-                    "initial_state.planet_fixed.azimuth_deg",
-                    f.azimuth_deg,
-                    -360.0,
-                    360.0,
-                    "deg",
-                );
-            }
+            (Some(o), None) => initial_orbit(c, o),
+            (None, Some(f)) => initial_planet_fixed(c, f),
             _ => c.push(
                 "initial_state",
                 "not exactly one of `orbit` and `planet_fixed`",
@@ -214,7 +134,102 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
             ),
         }
     }
-    vehicle(&mut c, p);
+}
+
+/// The checks of an initial orbit.
+fn initial_orbit(c: &mut Checker, o: &super::OrbitElements) {
+    c.range(
+        "initial_state.orbit.eccentricity",
+        o.eccentricity,
+        0.0,
+        0.99,
+        "",
+    );
+    let perigee = o.semi_major_axis_m * (1.0 - o.eccentricity);
+    if !(o.semi_major_axis_m.is_finite() && perigee > 6.0e6 && o.semi_major_axis_m < 1e9) {
+        c.push(
+            "initial_state.orbit.semi_major_axis_m",
+            o.semi_major_axis_m,
+            "allowed: a perigee radius above 6,000 km and a below 1e9 m",
+        );
+    }
+    c.range(
+        "initial_state.orbit.inclination_deg",
+        o.inclination_deg,
+        0.0,
+        180.0,
+        "deg",
+    );
+    c.range(
+        "initial_state.orbit.raan_deg",
+        o.raan_deg,
+        -360.0,
+        360.0,
+        "deg",
+    );
+    c.range(
+        "initial_state.orbit.arg_perigee_deg",
+        o.arg_perigee_deg,
+        -360.0,
+        360.0,
+        "deg",
+    );
+    c.range(
+        "initial_state.orbit.true_anomaly_deg",
+        o.true_anomaly_deg,
+        -360.0,
+        360.0,
+        "deg",
+    );
+}
+
+/// The checks of an initial planet-fixed state.
+fn initial_planet_fixed(c: &mut Checker, f: &super::PlanetFixedState) {
+    c.range(
+        "initial_state.planet_fixed.altitude_m",
+        f.altitude_m,
+        -500.0,
+        1e8,
+        "m",
+    );
+    c.range(
+        "initial_state.planet_fixed.latitude_deg",
+        f.latitude_deg,
+        -90.0,
+        90.0,
+        "deg",
+    );
+    c.range(
+        "initial_state.planet_fixed.longitude_deg",
+        f.longitude_deg,
+        -180.0,
+        360.0,
+        "deg",
+    );
+    c.positive(
+        "initial_state.planet_fixed.speed_m_s",
+        f.speed_m_s,
+        1e5,
+        "m/s",
+    );
+    c.range(
+        "initial_state.planet_fixed.flight_path_angle_deg",
+        f.flight_path_angle_deg,
+        -90.0,
+        90.0,
+        "deg",
+    );
+    c.range(
+        "initial_state.planet_fixed.azimuth_deg",
+        f.azimuth_deg,
+        -360.0,
+        360.0,
+        "deg",
+    );
+}
+
+/// The checks of the sequence, the integrator and the stop.
+fn sequence_integrator_stop(c: &mut Checker, p: &Problem) {
     if let Some(po) = &p.sequence.pitch_over {
         c.range("sequence.pitch_over.time_s", po.time_s, 0.0, 1e5, "s");
         c.range(
@@ -255,7 +270,48 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
         }
     }
     c.range("stop.orbit_floor_m", p.stop.orbit_floor_m, 0.0, 1e8, "m");
-    c.issues
+}
+
+/// The checks of the wind: one of its three forms, complete, with speeds and altitudes in range.
+fn wind(c: &mut Checker, p: &Problem) {
+    use super::OneOrMany::{Many, One};
+    let Some(w) = &p.environment.wind else {
+        return;
+    };
+    let path = "environment.wind";
+    c.range(&format!("{path}.scale"), w.scale, 0.0, 100.0, "");
+    match (&w.speed_m_s, &w.from_deg, &w.altitude_m, &w.file) {
+        (Some(One(v)), Some(One(d)), None, None) => {
+            c.range(&format!("{path}.speed_m_s"), *v, 0.0, 500.0, "m/s");
+            c.range(&format!("{path}.from_deg"), *d, -360.0, 360.0, "deg");
+        }
+        (Some(Many(v)), Some(Many(d)), Some(h), None) => {
+            if v.len() != h.len() || d.len() != h.len() || h.is_empty() {
+                c.push(
+                    path,
+                    format!(
+                        "{} altitudes, {} speeds and {} directions",
+                        h.len(),
+                        v.len(),
+                        d.len()
+                    ),
+                    "allowed: the same number (at least 1) of each",
+                );
+                return;
+            }
+            increasing(c, &format!("{path}.altitude_m"), h, -500.0, crate::wind::CEILING_M);
+            for (i, (&vi, &di)) in v.iter().zip(d).enumerate() {
+                c.range(&format!("{path}.speed_m_s.{i}"), vi, 0.0, 500.0, "m/s");
+                c.range(&format!("{path}.from_deg.{i}"), di, -360.0, 360.0, "deg");
+            }
+        }
+        (None, None, None, Some(_)) => {}
+        _ => c.push(
+            path,
+            "an incomplete or mixed wind",
+            "allowed: `speed_m_s` and `from_deg` numbers (constant); `altitude_m`, `speed_m_s` and `from_deg` lists of one length (a profile); or `file` alone (a CSV profile)",
+        ),
+    }
 }
 
 fn vehicle(c: &mut Checker, p: &Problem) {

@@ -17,6 +17,15 @@ fn opt(v: Option<f64>, scale: f64, digits: usize, unit: &str) -> String {
     v.map_or("-".into(), |x| format!("{:.*} {unit}", digits, x / scale))
 }
 
+/// The page's head and title.
+fn head(out: &mut String, title: &str) {
+    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    out.push_str(&format!("<title>{}</title>\n", escape(title)));
+    out.push_str("<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #bbb;padding:4px 8px;text-align:left}th{background:#f0f0f0}img{max-width:100%;border:1px solid #ddd;margin:1em 0}</style>\n");
+    out.push_str("</head>\n<body>\n");
+    out.push_str(&format!("<h1>{}</h1>\n", escape(title)));
+}
+
 /// The page. `figures` are (file name, caption) of images next to it, `files` (name, what it
 /// holds) the run's other files, linked; `extra` is HTML inserted after the summary (a client's
 /// [`section`]).
@@ -27,11 +36,7 @@ pub fn report(
     extra: &str,
 ) -> String {
     let mut out = String::new();
-    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    out.push_str(&format!("<title>{}</title>\n", escape(&s.name)));
-    out.push_str("<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin:1em 0}th,td{border:1px solid #bbb;padding:4px 8px;text-align:left}th{background:#f0f0f0}img{max-width:100%;border:1px solid #ddd;margin:1em 0}</style>\n");
-    out.push_str("</head>\n<body>\n");
-    out.push_str(&format!("<h1>{}</h1>\n", escape(&s.name)));
+    head(&mut out, &s.name);
     out.push_str("<h2>Summary</h2>\n<table>\n");
     row(&mut out, "status", s.status.clone());
     if let Some(m) = &s.message {
@@ -152,6 +157,38 @@ pub fn report(
     }
     out.push_str("</ul>\n");
     out.push_str("</body>\n</html>\n");
+    out
+}
+
+/// A page of a client's own (a Monte Carlo's): its title, sections (from [`section`]), figures
+/// (file name, caption) and linked files (name, what it holds).
+pub fn page(
+    title: &str,
+    sections: &str,
+    figures: &[(&str, &str)],
+    files: &[(&str, &str)],
+) -> String {
+    let mut out = String::new();
+    head(&mut out, title);
+    out.push_str(sections);
+    for (file, caption) in figures {
+        out.push_str(&format!(
+            "<h2>{}</h2>\n<img src=\"{}\" alt=\"{}\">\n",
+            escape(caption),
+            escape(file),
+            escape(caption)
+        ));
+    }
+    out.push_str("<h2>Files</h2>\n<ul>\n");
+    for (file, what) in files {
+        out.push_str(&format!(
+            "<li><a href=\"{}\">{}</a>: {}</li>\n",
+            escape(file),
+            escape(file),
+            escape(what)
+        ));
+    }
+    out.push_str("</ul>\n</body>\n</html>\n");
     out
 }
 

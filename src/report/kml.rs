@@ -41,6 +41,19 @@ pub fn kml(name: &str, flight: &Flight) -> String {
             coordinate(e.state[spherical::R], e.state[spherical::LAT], e.state[spherical::LON].to_degrees())
         ));
     }
+    for l in &flight.landings {
+        let e = &l.event;
+        out.push_str(&format!(
+            "<Placemark><name>{} lands</name><description>{:.0} kg, released at t = {:.2} s, {} at t = {:.2} s, downrange {:.3} km</description><Point><altitudeMode>clampToGround</altitudeMode><coordinates>{}</coordinates></Point></Placemark>\n",
+            escape(&l.name),
+            l.mass_kg,
+            l.release_time_s,
+            l.status.as_str(),
+            l.time_s,
+            l.downrange_m / 1e3,
+            coordinate(e.state[spherical::R], e.state[spherical::LAT], e.state[spherical::LON].to_degrees())
+        ));
+    }
     out.push_str("</Document>\n</kml>\n");
     out
 }

@@ -1,0 +1,609 @@
+//! `ascent montecarlo`: samples.csv, statistics.json, footprint.kml, figures and report.html of
+//! a problem flown under its dispersions.
+
+use super::{
+    commit, default_out_dir, encode_error, end_bar, interrupted, parse_sets, prepare_out,
+    problem_sha256, progress_bar, thread_pool, CommandError, EXIT_INTERRUPTED, INTERRUPTED,
+};
+use crate::batch::Shard;
+use crate::montecarlo::statistics::{self, Footprint, Probability};
+use crate::montecarlo::{MonteCarlo, Sample};
+use crate::problem::{self, Issue, ProblemError, Source};
+use crate::report::{html, json_bytes, number, plots, OutputSet};
+use serde_json::{json, Value};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// What `ascent montecarlo` was asked.
+#[derive(Debug, Clone, Default)]
+pub struct MonteCarloArgs {
+    /// Samples (default: the problem's `montecarlo.samples`, else 1,000).
+    pub samples: Option<usize>,
+    /// Seed (default: the problem's `montecarlo.seed`, else 1).
+    pub seed: Option<u64>,
+    /// Output directory.
+    pub out: Option<PathBuf>,
+    /// Threads.
+    pub threads: Option<usize>,
+    /// `--set` overrides.
+    pub sets: Vec<String>,
+}
+
+/// Impact points drawn per body in the KML (the statistics use every one).
+const KML_POINTS: usize = 2000;
+
+fn refuse(file: &str, path: &str, found: String, allowed: &str) -> CommandError {
+    ProblemError::Invalid {
+        file: file.to_string(),
+        issues: vec![Issue {
+            path: path.into(),
+            found,
+            allowed: allowed.into(),
+        }],
+    }
+    .into()
+}
+
+/// `ascent montecarlo`: the human summary and the exit code (0 when every sample ran, whatever
+/// it reached; 130 when interrupted, with the statistics of the samples done).
+pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), CommandError> {
+    let name = file.display().to_string();
+    let overrides = parse_sets(&args.sets)?;
+    let source = Source::file(file);
+    let (typed, value) = problem::load_from(&source, file, &overrides)?;
+    if typed.dispersions.is_empty() {
+        return Err(refuse(
+            &name,
+            "dispersions",
+            "none".into(),
+            "allowed: a list of dispersed numbers, e.g. [{\"path\": \"launch.elevation_deg\", \"normal\": {\"sigma\": 0.25}}]",
+        ));
+    }
+    if let Some(n) = args.samples {
+        if n == 0 || n > 10_000_000 {
+            return Err(CommandError::Input(format!(
+                "--samples: found {n}; allowed: 1 to 10,000,000"
+            )));
+        }
+    }
+    let pool = thread_pool(args.threads)?;
+    let dir = prepare_out(
+        &args
+            .out
+            .clone()
+            .unwrap_or_else(|| default_out_dir(file, "montecarlo")),
+    )?;
+    let mc = MonteCarlo::new(&value, &typed, source.clone(), args.samples, args.seed)
+        .map_err(CommandError::Run)?;
+    let bar = progress_bar(mc.samples as u64, "flights");
+    catch_and_announce(&name, &mc, &bar);
+    let started = std::time::Instant::now();
+    let samples = pool.install(|| mc.run(Shard::WHOLE, Some(&INTERRUPTED), Some(&bar)));
+    end_bar(&bar);
+    let wall = started.elapsed().as_secs_f64();
+    let stats = Statistics::of(&mc, &samples);
+    let sha = problem_sha256(&value);
+    let outputs = write_outputs(&typed.name, &mc, &samples, &stats, &sha)?;
+    commit(outputs, &dir)?;
+    let code = if interrupted() { EXIT_INTERRUPTED } else { 0 };
+    Ok((
+        console(&name, &mc, &stats, wall, pool.current_num_threads(), &dir),
+        code,
+    ))
+}
+
+fn catch_and_announce(name: &str, mc: &MonteCarlo, bar: &indicatif::ProgressBar) {
+    super::catch_interrupt();
+    bar.suspend(|| {
+        eprintln!(
+            "{name}: {} dispersed flights of {} numbers, seed {}; Ctrl-C stops and keeps the flights done",
+            mc.samples,
+            mc.dispersions.len(),
+            mc.seed
+        )
+    });
+}
+
+/// What the samples add up to.
+struct Statistics {
+    flown: usize,
+    statuses: BTreeMap<String, usize>,
+    success: Probability,
+    in_orbit: Option<Probability>,
+    meets: Option<Probability>,
+    outputs: Vec<(String, Option<statistics::Moments>)>,
+    footprints: Vec<Footprint>,
+}
+
+impl Statistics {
+    fn of(mc: &MonteCarlo, samples: &[Sample]) -> Self {
+        let n = samples.len();
+        let mut statuses = BTreeMap::new();
+        for s in samples {
+            *statuses.entry(s.status.clone()).or_insert(0) += 1;
+        }
+        let count = |f: &dyn Fn(&Sample) -> bool| samples.iter().filter(|s| f(s)).count();
+        let outputs = mc
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(k, q)| {
+                let v: Vec<f64> = samples.iter().map(|s| s.outputs[k]).collect();
+                (q.clone(), statistics::moments(&v))
+            })
+            .collect();
+        let footprints = mc
+            .bodies
+            .iter()
+            .enumerate()
+            .filter_map(|(b, body)| {
+                let pts: Vec<(f64, f64)> = samples.iter().filter_map(|s| s.impacts[b]).collect();
+                statistics::footprint(body, &pts)
+            })
+            .collect();
+        Statistics {
+            flown: n,
+            statuses,
+            success: statistics::probability(count(&|s| s.success), n),
+            in_orbit: mc
+                .orbital
+                .then(|| statistics::probability(count(&|s| s.in_orbit == Some(true)), n)),
+            meets: (!mc.requirements.is_empty())
+                .then(|| statistics::probability(count(&|s| s.meets), n)),
+            outputs,
+            footprints,
+        }
+    }
+}
+
+/// samples.csv: one row per sample.
+fn samples_csv(mc: &MonteCarlo, samples: &[Sample]) -> Result<Vec<u8>, CommandError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["index".to_string()];
+    header.extend(mc.dispersions.iter().map(|d| d.path.clone()));
+    header.extend(["status", "in_orbit", "meets_requirements"].map(String::from));
+    header.extend(mc.outputs.iter().cloned());
+    for b in &mc.bodies {
+        header.push(format!("{b}_impact_geodetic_latitude_deg"));
+        header.push(format!("{b}_impact_longitude_deg"));
+    }
+    header.push("message".into());
+    w.write_record(&header).map_err(|e| encode_error(&e))?;
+    let num = |x: f64| {
+        if x.is_finite() {
+            x.to_string()
+        } else {
+            String::new()
+        }
+    };
+    for s in samples {
+        let mut row = vec![s.index.to_string()];
+        row.extend(s.inputs.iter().map(|&x| num(x)));
+        row.push(s.status.clone());
+        row.push(s.in_orbit.map_or(String::new(), |b| b.to_string()));
+        row.push(s.meets.to_string());
+        row.extend(s.outputs.iter().map(|&x| num(x)));
+        for i in &s.impacts {
+            row.push(i.map_or(String::new(), |p| num(p.0)));
+            row.push(i.map_or(String::new(), |p| num(p.1)));
+        }
+        row.push(s.message.clone().unwrap_or_default());
+        w.write_record(&row).map_err(|e| encode_error(&e))?;
+    }
+    w.into_inner().map_err(|e| encode_error(&e))
+}
+
+/// statistics.json.
+fn statistics_json(name: &str, mc: &MonteCarlo, st: &Statistics, sha: &str) -> Value {
+    let outputs: serde_json::Map<String, Value> = st
+        .outputs
+        .iter()
+        .map(|(q, m)| (q.clone(), json!(m)))
+        .collect();
+    json!({
+        "name": name,
+        "problem_sha256": sha,
+        "ascent_version": env!("CARGO_PKG_VERSION"),
+        "seed": mc.seed,
+        "samples_requested": mc.samples,
+        "samples_flown": st.flown,
+        "interrupted": st.flown < mc.samples,
+        "dispersions": mc.dispersions,
+        "requirements": mc.requirements,
+        "statuses": st.statuses,
+        "success": st.success,
+        "in_orbit": st.in_orbit,
+        "meets_requirements": st.meets,
+        "outputs": outputs,
+        "footprints": st.footprints,
+    })
+}
+
+/// The output files.
+fn write_outputs(
+    name: &str,
+    mc: &MonteCarlo,
+    samples: &[Sample],
+    st: &Statistics,
+    sha: &str,
+) -> Result<OutputSet, CommandError> {
+    let mut out = OutputSet::new();
+    out.add("samples.csv", samples_csv(mc, samples)?);
+    out.add(
+        "statistics.json",
+        json_bytes(&statistics_json(name, mc, st, sha)).map_err(|e| encode_error(&e))?,
+    );
+    let mut figures: Vec<(&str, &str)> = Vec::new();
+    let mut files: Vec<(&str, &str)> = vec![
+        (
+            "samples.csv",
+            "every sample: its dispersed inputs, status, outputs and impact points",
+        ),
+        (
+            "statistics.json",
+            "moments and percentiles, probabilities with Wilson intervals, footprints",
+        ),
+    ];
+    if !st.footprints.is_empty() {
+        out.add(
+            "footprint.kml",
+            footprint_kml(name, mc, samples, st).into_bytes(),
+        );
+        files.push((
+            "footprint.kml",
+            "impact points and 50/90/99 % ellipses per body (Google Earth)",
+        ));
+        add_figure(&mut out, "impacts", &impacts_figure(name, mc, samples, st))?;
+        figures.push(("impacts.png", "Impact points and ellipses"));
+    }
+    if let Some(fig) = distributions_figure(name, mc, samples) {
+        add_figure(&mut out, "distributions", &fig)?;
+        figures.push(("distributions.png", "Distributions"));
+    }
+    let page = html::page(
+        &format!("{name}: Monte Carlo"),
+        &report_sections(mc, st),
+        &figures,
+        &files,
+    );
+    out.add("report.html", page.into_bytes());
+    Ok(out)
+}
+
+fn add_figure(out: &mut OutputSet, stem: &str, fig: &plots::Figure) -> Result<(), CommandError> {
+    out.add(
+        format!("{stem}.svg"),
+        plots::render_svg(fig)
+            .map_err(|e| encode_error(&e))?
+            .into_bytes(),
+    );
+    out.add(
+        format!("{stem}.png"),
+        plots::render_png(fig).map_err(|e| encode_error(&e))?,
+    );
+    Ok(())
+}
+
+fn share(p: &Probability) -> String {
+    format!(
+        "{:.1} % ({} of {}; 95 % Wilson {:.1}-{:.1} %)",
+        100.0 * p.estimate,
+        p.successes,
+        p.trials,
+        100.0 * p.wilson_low_95,
+        100.0 * p.wilson_high_95
+    )
+}
+
+fn report_sections(mc: &MonteCarlo, st: &Statistics) -> String {
+    let mut rows = vec![
+        (
+            "samples".to_string(),
+            format!("{} of {} (seed {})", st.flown, mc.samples, mc.seed),
+        ),
+        (
+            "flights ending as the stop says".to_string(),
+            share(&st.success),
+        ),
+    ];
+    if let Some(p) = &st.in_orbit {
+        rows.push(("in a lasting orbit".into(), share(p)));
+    }
+    if let Some(p) = &st.meets {
+        let req: Vec<String> = mc
+            .requirements
+            .iter()
+            .map(|r| format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)))
+            .collect();
+        rows.push((format!("meeting {}", req.join(" and ")), share(p)));
+    }
+    for (status, n) in &st.statuses {
+        rows.push((format!("status {status}"), n.to_string()));
+    }
+    let mut out = html::section("Probabilities", &rows);
+    let d: Vec<(String, String)> = mc
+        .dispersions
+        .iter()
+        .map(|d| {
+            let dist = match (d.normal, d.uniform) {
+                (Some(n), _) => format!(
+                    "normal, sigma {}{}",
+                    number(n.sigma),
+                    n.truncate_sigmas
+                        .map_or(String::new(), |k| format!(", truncated at {k} sigma"))
+                ),
+                (None, Some(u)) => format!("uniform {} to {}", number(u.low), number(u.high)),
+                _ => String::new(),
+            };
+            let rel = if d.relative { " (relative)" } else { "" };
+            (
+                d.path.clone(),
+                format!("{dist}{rel}. {}", d.notes.join(" ")),
+            )
+        })
+        .collect();
+    out.push_str(&html::section("Dispersions", &d));
+    let o: Vec<(String, String)> = st
+        .outputs
+        .iter()
+        .filter_map(|(q, m)| {
+            m.as_ref().map(|m| {
+                (
+                    q.clone(),
+                    format!(
+                        "mean {}, sigma {}, 1 % {}, 50 % {}, 99 % {} ({} samples)",
+                        number(m.mean),
+                        number(m.standard_deviation),
+                        number(m.p1),
+                        number(m.p50),
+                        number(m.p99),
+                        m.count
+                    ),
+                )
+            })
+        })
+        .collect();
+    out.push_str(&html::section("Outputs", &o));
+    let f: Vec<(String, String)> = st
+        .footprints
+        .iter()
+        .flat_map(|f| {
+            f.ellipses.iter().map(move |e| {
+                (
+                    format!("{} {:.0} % ellipse", f.body, 100.0 * e.share),
+                    format!(
+                        "{:.2} x {:.2} km, major axis {:.1} deg, holds {:.1} % of {} impacts; centre {:.4}, {:.4} deg",
+                        e.semi_major_m / 1e3,
+                        e.semi_minor_m / 1e3,
+                        e.major_axis_azimuth_deg,
+                        100.0 * e.contains,
+                        f.impacts,
+                        f.mean_geodetic_latitude_deg,
+                        f.mean_longitude_deg
+                    ),
+                )
+            })
+        })
+        .collect();
+    if !f.is_empty() {
+        out.push_str(&html::section("Impact footprints (semi-axes)", &f));
+    }
+    out
+}
+
+/// footprint.kml: per body, its ellipses and (up to [`KML_POINTS`]) impact points.
+fn footprint_kml(name: &str, mc: &MonteCarlo, samples: &[Sample], st: &Statistics) -> String {
+    use crate::report::escape;
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n");
+    out.push_str(&format!("<name>{} footprints</name>\n", escape(name)));
+    out.push_str("<Style id=\"ellipse\"><LineStyle><color>ff0000ff</color><width>2</width></LineStyle></Style>\n");
+    for f in &st.footprints {
+        out.push_str(&format!("<Folder><name>{}</name>\n", escape(&f.body)));
+        for e in &f.ellipses {
+            out.push_str(&format!(
+                "<Placemark><name>{} {:.0} %</name><styleUrl>#ellipse</styleUrl><LineString><tessellate>1</tessellate><coordinates>\n",
+                escape(&f.body),
+                100.0 * e.share
+            ));
+            for (lat, lon) in statistics::outline(f, e, 72) {
+                out.push_str(&format!("{lon:.6},{lat:.6},0\n"));
+            }
+            out.push_str("</coordinates></LineString></Placemark>\n");
+        }
+        let b = mc.bodies.iter().position(|x| *x == f.body).unwrap_or(0);
+        for s in samples
+            .iter()
+            .filter(|s| s.impacts[b].is_some())
+            .take(KML_POINTS)
+        {
+            if let Some((lat, lon)) = s.impacts[b] {
+                out.push_str(&format!(
+                    "<Placemark><name>{}</name><Point><coordinates>{lon:.6},{lat:.6},0</coordinates></Point></Placemark>\n",
+                    s.index
+                ));
+            }
+        }
+        out.push_str("</Folder>\n");
+    }
+    out.push_str("</Document>\n</kml>\n");
+    out
+}
+
+/// Impact points (km east and north of each body's mean) with their ellipses, a panel a body.
+fn impacts_figure(
+    name: &str,
+    mc: &MonteCarlo,
+    samples: &[Sample],
+    st: &Statistics,
+) -> plots::Figure {
+    let panels: Vec<plots::Panel> = st
+        .footprints
+        .iter()
+        .take(6)
+        .map(|f| {
+            let b = mc.bodies.iter().position(|x| *x == f.body).unwrap_or(0);
+            let pts: Vec<(f64, f64)> = samples.iter().filter_map(|s| s.impacts[b]).collect();
+            let en =
+                statistics::east_north(&pts, f.mean_geodetic_latitude_deg, f.mean_longitude_deg);
+            let mut series = vec![plots::Series {
+                label: "impacts".into(),
+                points: en.iter().map(|p| (p.0 / 1e3, p.1 / 1e3)).collect(),
+                scatter: true,
+                colour: 0,
+            }];
+            for (k, e) in f.ellipses.iter().enumerate() {
+                let outline = statistics::outline(f, e, 72);
+                let en = statistics::east_north(
+                    &outline,
+                    f.mean_geodetic_latitude_deg,
+                    f.mean_longitude_deg,
+                );
+                series.push(plots::Series {
+                    label: format!(
+                        "{:.0} % ellipse (holds {:.1} %)",
+                        100.0 * e.share,
+                        100.0 * e.contains
+                    ),
+                    points: en.iter().map(|p| (p.0 / 1e3, p.1 / 1e3)).collect(),
+                    scatter: false,
+                    colour: k + 1,
+                });
+            }
+            plots::Panel {
+                title: format!(
+                    "{} ({} impacts, centre {:.3}, {:.3} deg)",
+                    f.body, f.impacts, f.mean_geodetic_latitude_deg, f.mean_longitude_deg
+                ),
+                x_label: "east of the mean [km]".into(),
+                y_label: "north of the mean [km]".into(),
+                series,
+                markers: Vec::new(),
+                log_x: false,
+            }
+        })
+        .collect();
+    let rows = panels.len().div_ceil(2) as u32;
+    plots::Figure {
+        title: format!("{name}: impact footprints"),
+        columns: 2.min(panels.len()),
+        panels,
+        size: (1400, 520 * rows + 60),
+    }
+}
+
+/// Histograms of the outputs (the requirements' quantities first), up to six.
+fn distributions_figure(name: &str, mc: &MonteCarlo, samples: &[Sample]) -> Option<plots::Figure> {
+    let mut order: Vec<usize> = mc
+        .requirements
+        .iter()
+        .filter_map(|r| mc.outputs.iter().position(|o| *o == r.quantity))
+        .collect();
+    for k in 0..mc.outputs.len() {
+        if !order.contains(&k) {
+            order.push(k);
+        }
+    }
+    let panels: Vec<plots::Panel> = order
+        .into_iter()
+        .filter_map(|k| {
+            let v: Vec<f64> = samples
+                .iter()
+                .map(|s| s.outputs[k])
+                .filter(|x| x.is_finite())
+                .collect();
+            histogram(&mc.outputs[k], &v)
+        })
+        .take(6)
+        .collect();
+    if panels.is_empty() {
+        return None;
+    }
+    let rows = panels.len().div_ceil(2) as u32;
+    Some(plots::Figure {
+        title: format!("{name}: distributions"),
+        columns: 2.min(panels.len()),
+        panels,
+        size: (1400, 380 * rows + 60),
+    })
+}
+
+/// A 30-bin histogram of `v` as a stepped line; `None` for fewer than 2 distinct values.
+fn histogram(quantity: &str, v: &[f64]) -> Option<plots::Panel> {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    if v.len() < 2 || hi <= lo {
+        return None;
+    }
+    let km = quantity.ends_with("_m");
+    let scale = if km { 1e-3 } else { 1.0 };
+    let bins = 30;
+    let width = (hi - lo) / bins as f64;
+    let mut counts = vec![0usize; bins];
+    for &x in v {
+        counts[(((x - lo) / width) as usize).min(bins - 1)] += 1;
+    }
+    let mut points = Vec::with_capacity(2 * bins + 2);
+    points.push((lo * scale, 0.0));
+    for (i, &c) in counts.iter().enumerate() {
+        let a = lo + width * i as f64;
+        points.push((a * scale, c as f64));
+        points.push(((a + width) * scale, c as f64));
+    }
+    points.push((hi * scale, 0.0));
+    let label = if km {
+        format!("{} [km]", quantity.trim_end_matches("_m"))
+    } else {
+        quantity.to_string()
+    };
+    Some(plots::Panel {
+        title: quantity.to_string(),
+        x_label: label,
+        y_label: "samples".into(),
+        series: vec![plots::Series {
+            label: format!("{} samples", v.len()),
+            points,
+            scatter: false,
+            colour: 0,
+        }],
+        markers: Vec::new(),
+        log_x: false,
+    })
+}
+
+fn console(
+    name: &str,
+    mc: &MonteCarlo,
+    st: &Statistics,
+    wall: f64,
+    threads: usize,
+    dir: &Path,
+) -> String {
+    let mut lines = vec![format!(
+        "{name}: {} of {} dispersed flights in {wall:.2} s on {threads} threads (seed {})",
+        st.flown, mc.samples, mc.seed
+    )];
+    lines.push(format!("  ending as the stop says: {}", share(&st.success)));
+    if let Some(p) = &st.in_orbit {
+        lines.push(format!("  in a lasting orbit: {}", share(p)));
+    }
+    if let Some(p) = &st.meets {
+        lines.push(format!("  meeting the requirements: {}", share(p)));
+    }
+    for f in &st.footprints {
+        if let Some(e) = f.ellipses.iter().find(|e| e.share == 0.9) {
+            lines.push(format!(
+                "  {} lands around {:.4}, {:.4} deg: 90 % ellipse {:.1} x {:.1} km",
+                f.body,
+                f.mean_geodetic_latitude_deg,
+                f.mean_longitude_deg,
+                e.semi_major_m / 1e3,
+                e.semi_minor_m / 1e3
+            ));
+        }
+    }
+    lines.push(format!("  outputs in {}", dir.display()));
+    lines.join("\n")
+}

@@ -1,0 +1,270 @@
+//! The `dispersions` and `montecarlo` sections: what varies from flight to flight, how, and what
+//! a flight must reach to count; checked by every command like the study sections.
+
+use super::study::{Constraint, Op, Retype};
+use super::{paths, variation, Issue, Problem};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// One dispersed number of the problem.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dispersion {
+    /// The number, by its dotted path (as for `--set`).
+    pub path: String,
+    /// A normal offset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<Normal>,
+    /// A uniform offset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uniform: Option<Uniform>,
+    /// Whether the offset is a fraction of the nominal value (`value * (1 + offset)`) rather than
+    /// added to it (default false).
+    #[serde(default)]
+    pub relative: bool,
+    /// Free text: the source or reasoning of the figure.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+/// A normal offset with mean 0.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Normal {
+    /// Standard deviation (in the number's unit, or a fraction when relative).
+    pub sigma: f64,
+    /// Draws beyond this many sigmas are drawn again (none by default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truncate_sigmas: Option<f64>,
+}
+
+/// A uniform offset between `low` and `high`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Uniform {
+    /// Lowest offset.
+    pub low: f64,
+    /// Highest offset.
+    pub high: f64,
+}
+
+/// How the Monte Carlo runs and what a flight must reach.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloSpec {
+    /// Samples (default 1,000; `--samples` overrides).
+    #[serde(default = "default_samples")]
+    pub samples: usize,
+    /// Seed of the draws (default 1; `--seed` overrides).
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// The integrator's relative tolerance for the samples (default: the problem's): the
+    /// statistics need far less than an optimiser's differences do.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// What a flight must reach to count as meeting the mission (`>=` or `<=` on summary
+    /// quantities); the probability of all of them is reported.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub requirements: Vec<Constraint>,
+    /// Free text: the reasons for the settings.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
+fn default_samples() -> usize {
+    1000
+}
+fn default_seed() -> u64 {
+    1
+}
+
+impl Default for MonteCarloSpec {
+    fn default() -> Self {
+        MonteCarloSpec {
+            samples: default_samples(),
+            seed: default_seed(),
+            rtol: None,
+            requirements: Vec::new(),
+            notes: Vec::new(),
+        }
+    }
+}
+
+impl Dispersion {
+    /// The dispersed value of `nominal` for a draw `offset`.
+    pub fn apply(&self, nominal: f64, offset: f64) -> f64 {
+        if self.relative {
+            nominal * (1.0 + offset)
+        } else {
+            nominal + offset
+        }
+    }
+
+    /// The offsets at the ends of the distribution's support (±truncation for a truncated
+    /// normal; `None` for an untruncated one).
+    pub fn extremes(&self) -> Option<(f64, f64)> {
+        match (self.normal, self.uniform) {
+            (Some(n), None) => n.truncate_sigmas.map(|k| (-k * n.sigma, k * n.sigma)),
+            (None, Some(u)) => Some((u.low, u.high)),
+            _ => None,
+        }
+    }
+}
+
+fn issue(path: String, found: impl ToString, allowed: &str) -> Issue {
+    Issue {
+        path,
+        found: found.to_string(),
+        allowed: allowed.to_string(),
+    }
+}
+
+/// The issues of one dispersion's distribution.
+fn check_distribution(at: &str, d: &Dispersion) -> Vec<Issue> {
+    let mut out = Vec::new();
+    match (d.normal, d.uniform) {
+        (Some(n), None) => {
+            if !(n.sigma.is_finite() && n.sigma > 0.0) {
+                out.push(issue(
+                    format!("{at}.normal.sigma"),
+                    n.sigma,
+                    "allowed: a finite sigma above 0",
+                ));
+            }
+            if let Some(k) = n.truncate_sigmas {
+                if !(k.is_finite() && k >= 0.5) {
+                    out.push(issue(
+                        format!("{at}.normal.truncate_sigmas"),
+                        k,
+                        "allowed: 0.5 sigmas or more",
+                    ));
+                }
+            }
+        }
+        (None, Some(u)) => {
+            if !(u.low.is_finite() && u.high.is_finite() && u.low < u.high) {
+                out.push(issue(
+                    format!("{at}.uniform"),
+                    format!("low {} and high {}", u.low, u.high),
+                    "allowed: finite, low below high",
+                ));
+            }
+        }
+        _ => out.push(issue(
+            at.to_string(),
+            "not exactly one of `normal` and `uniform`",
+            "allowed: exactly one distribution",
+        )),
+    }
+    if d.relative {
+        if let Some((lo, _)) = d.extremes() {
+            if lo <= -1.0 {
+                out.push(issue(
+                    at.to_string(),
+                    format!("a relative offset down to {lo}"),
+                    "allowed: relative offsets above -1 (the value would change sign)",
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The issues of the `dispersions` section against the problem `value` it belongs to: each path
+/// names a number that may be varied, once; each distribution is well formed; and where the
+/// distribution is bounded, the problem is valid at both ends of it.
+pub fn check_dispersions(
+    list: &[Dispersion],
+    value: &Value,
+    typed: &Problem,
+    retype: &Retype<'_>,
+) -> Vec<Issue> {
+    let mut out = Vec::new();
+    for (i, d) in list.iter().enumerate() {
+        let at = format!("dispersions.{i}");
+        let nominal = match paths::get_number(value, &d.path) {
+            Ok(x) => x,
+            Err(e) => {
+                out.push(issue(
+                    format!("{at}.path"),
+                    format!("\"{}\"", d.path),
+                    &format!("allowed: a path to a number ({e})"),
+                ));
+                continue;
+            }
+        };
+        if list[..i].iter().any(|o| o.path == d.path) {
+            out.push(issue(
+                format!("{at}.path"),
+                format!("\"{}\" a second time", d.path),
+                "allowed: each path once",
+            ));
+            continue;
+        }
+        if let Some(refused) = variation::check(typed, &d.path, &format!("{at}.path")) {
+            out.push(refused);
+            continue;
+        }
+        let dist = check_distribution(&at, d);
+        if !dist.is_empty() {
+            out.extend(dist);
+            continue;
+        }
+        if let Some((lo, hi)) = d.extremes() {
+            for (end, offset) in [("low end", lo), ("high end", hi)] {
+                let x = d.apply(nominal, offset);
+                let mut v = value.clone();
+                if paths::set_number(&mut v, &d.path, x).is_err() {
+                    continue;
+                }
+                if let Some(first) = retype(&v).into_iter().next() {
+                    out.push(issue(
+                        at.clone(),
+                        format!("{} = {x} at the distribution's {end}", d.path),
+                        &format!(
+                            "allowed: a distribution within the values {} takes ({}: {})",
+                            d.path,
+                            first.path,
+                            first.allowed.trim_start_matches("allowed: ")
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The issues of the `montecarlo` section.
+pub fn check_montecarlo(spec: &MonteCarloSpec) -> Vec<Issue> {
+    let mut out = Vec::new();
+    if spec.samples == 0 || spec.samples > 10_000_000 {
+        out.push(issue(
+            "montecarlo.samples".into(),
+            spec.samples,
+            "allowed: 1 to 10,000,000",
+        ));
+    }
+    if let Some(r) = spec.rtol {
+        if !(r.is_finite() && (1e-12..=1e-3).contains(&r)) {
+            out.push(issue("montecarlo.rtol".into(), r, "allowed: 1e-12 to 1e-3"));
+        }
+    }
+    for (i, r) in spec.requirements.iter().enumerate() {
+        if r.op == Op::Equal {
+            out.push(issue(
+                format!("montecarlo.requirements.{i}.op"),
+                "\"=\"",
+                "allowed: \">=\" or \"<=\" (a dispersed flight never meets an equality exactly)",
+            ));
+        }
+        if !r.value.is_finite() {
+            out.push(issue(
+                format!("montecarlo.requirements.{i}.value"),
+                r.value,
+                "allowed: a finite number",
+            ));
+        }
+    }
+    out
+}
