@@ -69,6 +69,18 @@ enum Command {
         /// Override a number: --set path=value (repeatable).
         #[arg(long)]
         set: Vec<String>,
+        /// K/N: run the samples i with i mod N = K only and write their shard file (merge the
+        /// shards with `ascent merge`).
+        #[arg(long)]
+        shard: Option<String>,
+    },
+    /// Put the shard files of a batch run together: writes what the whole run writes.
+    Merge {
+        /// The folder of shard files.
+        dir: PathBuf,
+        /// Output directory (default: the shards' folder).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Optimise a problem's design: optimum.json, history.csv, problem_optimised.json and the
     /// optimum's flight.
@@ -112,6 +124,14 @@ enum Command {
         /// Override a number: --set launch.azimuth_deg=100.
         #[arg(long = "set", value_name = "PATH=VALUE")]
         set: Vec<String>,
+        /// Optimise every point from the file's own start (no warm-started chains): each point
+        /// depends on its index alone.
+        #[arg(long)]
+        independent: bool,
+        /// K/N: only the points i with i mod N = K, independently, into their shard file (merge
+        /// the shards with `ascent merge`).
+        #[arg(long)]
+        shard: Option<String>,
     },
     /// Regenerate results/: the canonical runs (Aerobee reconstruction, leo_cubesat optimum and
     /// sweep, SS-520-5, SS-520-4 and two-stage SS-520 flights, reference orbit).
@@ -212,12 +232,16 @@ fn main() -> ExitCode {
             out,
             threads,
             set,
+            independent,
+            shard,
         } => {
             let args = commands::ParetoArgs {
                 sweep,
                 out,
                 threads,
                 sets: set,
+                independent,
+                shard,
             };
             finish(commands::pareto(&problem, &args))
         }
@@ -228,6 +252,7 @@ fn main() -> ExitCode {
             out,
             threads,
             set,
+            shard,
         } => {
             let args = commands::MonteCarloArgs {
                 samples,
@@ -235,9 +260,11 @@ fn main() -> ExitCode {
                 out,
                 threads,
                 sets: set,
+                shard,
             };
             finish(commands::montecarlo(&problem, &args))
         }
+        Command::Merge { dir, out } => finish(commands::merge(&dir, out.as_deref())),
         Command::Gallery { root } => finish(commands::gallery(root.as_deref())),
         Command::Simulate { problem, out, set } => finish(
             commands::simulate(&problem, out.as_deref(), &set).map(|(t, ok)| (t, i32::from(!ok))),

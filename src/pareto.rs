@@ -20,7 +20,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 /// One point of the sweep.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Point {
     /// The swept value.
     pub value: f64,
@@ -155,15 +155,7 @@ pub fn sweep(
     tick: &(dyn Fn() + Sync),
     stop: Option<&'static AtomicBool>,
 ) -> Result<Vec<Point>, Vec<Issue>> {
-    let mut spec = spec.clone();
-    spec.variables.retain(|v| v.path != sweep.path);
-    if spec.variables.is_empty() {
-        return Err(vec![Issue {
-            path: "optimise.variables".into(),
-            found: format!("only the swept `{}`", sweep.path),
-            allowed: "allowed: at least one design variable besides the swept one".into(),
-        }]);
-    }
+    let spec = without_swept(spec, sweep)?;
     let values = sweep.values();
     let mid = values.len().div_ceil(2);
     let (first, second) = values.split_at(mid);
@@ -177,6 +169,43 @@ pub fn sweep(
     repair(base, source, &spec, sweep, &mut points, stop)?;
     mark_front(&mut points, sweep.prefer);
     Ok(points)
+}
+
+/// The sweep in independent mode: every point optimised from the file's own start (swarm, then
+/// SQP), so that its result depends on its index alone, through the batch layer: the points of
+/// `shard` as (index, point), in index order. Chains save flights (warm starts); this mode can be
+/// split across machines. The non-dominated front is marked on the whole set ([`mark_front`]).
+pub fn sweep_independent(
+    base: &Value,
+    source: &Arc<Source>,
+    spec: &OptimiseSpec,
+    sweep: &SweepSpec,
+    shard: crate::batch::Shard,
+    tick: &(dyn Fn() + Sync),
+    stop: Option<&'static AtomicBool>,
+) -> Result<Vec<(usize, Point)>, Vec<Issue>> {
+    let spec = without_swept(spec, sweep)?;
+    let values = sweep.values();
+    let points = crate::batch::run(&shard.indices(values.len()), stop, None, |i| {
+        let p = optimise_point(base, source, &spec, None, false, sweep, values[i], stop);
+        tick();
+        p
+    });
+    points.into_iter().map(|(i, p)| p.map(|p| (i, p))).collect()
+}
+
+/// `spec` without the swept variable; at least one must be left.
+fn without_swept(spec: &OptimiseSpec, sweep: &SweepSpec) -> Result<OptimiseSpec, Vec<Issue>> {
+    let mut spec = spec.clone();
+    spec.variables.retain(|v| v.path != sweep.path);
+    if spec.variables.is_empty() {
+        return Err(vec![Issue {
+            path: "optimise.variables".into(),
+            found: format!("only the swept `{}`", sweep.path),
+            allowed: "allowed: at least one design variable besides the swept one".into(),
+        }]);
+    }
+    Ok(spec)
 }
 
 /// The repair pass: each failed point next to a converged one is tried again by SQP from that

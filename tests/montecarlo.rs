@@ -18,7 +18,7 @@ fn setup(file: &str, samples: usize) -> (MonteCarlo, problem::Problem, serde_jso
 #[test]
 fn zero_dispersions_reproduce_the_nominal_flight_in_every_sample() {
     let (mut mc, typed, _) = setup("problems/aerobee150a.json", 40);
-    for d in &mut mc.dispersions {
+    for d in &mut mc.plan.dispersions {
         if let Some(n) = &mut d.normal {
             n.sigma = 0.0;
         }
@@ -27,11 +27,12 @@ fn zero_dispersions_reproduce_the_nominal_flight_in_every_sample() {
         }
     }
     let mut p = typed.clone();
-    p.integrator.rtol = mc.rtol.unwrap_or(p.integrator.rtol);
+    p.integrator.rtol = mc.plan.rtol.unwrap_or(p.integrator.rtol);
     let f = ascent::flight::fly(&p).expect("flies");
     let s = ascent::flight::summary::summarise(&p.name, &f, "");
     let apogee = s.apogee_altitude_m.expect("apogee");
     let k = mc
+        .plan
         .outputs
         .iter()
         .position(|o| o == "apogee_altitude_m")
@@ -39,7 +40,7 @@ fn zero_dispersions_reproduce_the_nominal_flight_in_every_sample() {
     let samples = mc.run(Shard::WHOLE, None, None);
     assert_eq!(samples.len(), 40);
     for x in &samples {
-        assert_eq!(x.inputs, mc.nominal);
+        assert_eq!(x.inputs, mc.plan.nominal);
         assert_eq!(x.outputs[k], apogee, "sample {}", x.index);
     }
 }
@@ -47,11 +48,13 @@ fn zero_dispersions_reproduce_the_nominal_flight_in_every_sample() {
 #[test]
 fn one_small_normal_dispersion_spreads_the_output_by_the_derivative_times_sigma() {
     let (mut mc, typed, _) = setup("problems/aerobee150a.json", 1500);
-    mc.dispersions.retain(|d| d.path == "launch.elevation_deg");
-    mc.nominal.truncate(1);
-    mc.nominal[0] = typed.launch.as_ref().expect("launch").elevation_deg;
+    mc.plan
+        .dispersions
+        .retain(|d| d.path == "launch.elevation_deg");
+    mc.plan.nominal.truncate(1);
+    mc.plan.nominal[0] = typed.launch.as_ref().expect("launch").elevation_deg;
     let sigma = 0.05;
-    mc.dispersions[0].normal = Some(problem::dispersion::Normal {
+    mc.plan.dispersions[0].normal = Some(problem::dispersion::Normal {
         sigma,
         truncate_sigmas: None,
     });
@@ -59,13 +62,14 @@ fn one_small_normal_dispersion_spreads_the_output_by_the_derivative_times_sigma(
     let apogee_at = |e: f64| {
         let mut p = typed.clone();
         p.launch.as_mut().expect("launch").elevation_deg = e;
-        p.integrator.rtol = mc.rtol.unwrap_or(p.integrator.rtol);
+        p.integrator.rtol = mc.plan.rtol.unwrap_or(p.integrator.rtol);
         let f = ascent::flight::fly(&p).expect("flies");
         f.event("apogee").expect("apogee").altitude_m
     };
-    let e0 = mc.nominal[0];
+    let e0 = mc.plan.nominal[0];
     let slope = (apogee_at(e0 + sigma) - apogee_at(e0 - sigma)) / (2.0 * sigma);
     let k = mc
+        .plan
         .outputs
         .iter()
         .position(|o| o == "apogee_altitude_m")

@@ -10,6 +10,7 @@
 
 mod atmosphere;
 mod gallery;
+mod merge;
 mod montecarlo;
 mod optimise;
 mod outputs;
@@ -18,10 +19,11 @@ mod simulate;
 
 pub use atmosphere::atmosphere;
 pub use gallery::gallery;
+pub use merge::merge;
 pub use montecarlo::{montecarlo, MonteCarloArgs};
 pub use optimise::{optimise, OptimiseArgs};
 pub use outputs::{flight_outputs, human_summary};
-pub use pareto::{pareto, ParetoArgs};
+pub use pareto::{pareto, ParetoArgs, SweepPlan};
 pub use simulate::simulate;
 
 use crate::flight::summary::Setting;

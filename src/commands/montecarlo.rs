@@ -5,11 +5,11 @@ use super::{
     commit, default_out_dir, encode_error, end_bar, interrupted, parse_sets, prepare_out,
     problem_sha256, progress_bar, thread_pool, CommandError, EXIT_INTERRUPTED, INTERRUPTED,
 };
-use crate::batch::Shard;
+use crate::batch::{RunId, Shard, ShardFile};
 use crate::montecarlo::statistics::{self, Footprint, Probability};
-use crate::montecarlo::{MonteCarlo, Sample};
+use crate::montecarlo::{MonteCarlo, Plan, Sample};
 use crate::problem::{self, Issue, ProblemError, Source};
-use crate::report::{html, json_bytes, number, plots, OutputSet};
+use crate::report::{html, json_bytes, number, plots, write_atomic, OutputSet};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -27,6 +27,8 @@ pub struct MonteCarloArgs {
     pub threads: Option<usize>,
     /// `--set` overrides.
     pub sets: Vec<String>,
+    /// `K/N`: run only the samples i with i mod N = K and write their shard file.
+    pub shard: Option<String>,
 }
 
 /// Impact points drawn per body in the KML (the statistics use every one).
@@ -66,33 +68,117 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
             )));
         }
     }
+    let shard = args
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(CommandError::Input)?;
     let pool = thread_pool(args.threads)?;
-    let dir = prepare_out(
-        &args
-            .out
-            .clone()
-            .unwrap_or_else(|| default_out_dir(file, "montecarlo")),
-    )?;
-    let mc = MonteCarlo::new(&value, &typed, source.clone(), args.samples, args.seed)
+    let default_dir = default_out_dir(file, "montecarlo");
+    let dir = prepare_out(&args.out.clone().unwrap_or_else(|| match shard {
+        Some(_) => default_dir.join("shards"),
+        None => default_dir,
+    }))?;
+    let runner = MonteCarlo::new(&value, &typed, source.clone(), args.samples, args.seed)
         .map_err(CommandError::Run)?;
+    let mc = &runner.plan;
     let bar = progress_bar(mc.samples as u64, "flights");
-    catch_and_announce(&name, &mc, &bar);
+    catch_and_announce(&name, mc, &bar);
     let started = std::time::Instant::now();
-    let samples = pool.install(|| mc.run(Shard::WHOLE, Some(&INTERRUPTED), Some(&bar)));
+    let samples = pool.install(|| {
+        runner.run(
+            shard.unwrap_or(Shard::WHOLE),
+            Some(&INTERRUPTED),
+            Some(&bar),
+        )
+    });
     end_bar(&bar);
     let wall = started.elapsed().as_secs_f64();
-    let stats = Statistics::of(&mc, &samples);
     let sha = problem_sha256(&value);
-    let outputs = write_outputs(&typed.name, &mc, &samples, &stats, &sha)?;
-    commit(outputs, &dir)?;
+    if let Some(shard) = shard {
+        return write_shard(mc, shard, samples, &sha, &dir, wall);
+    }
+    let stats = Statistics::of(mc, &samples);
+    commit(write_outputs(mc, &samples, &stats, &sha)?, &dir)?;
     let code = if interrupted() { EXIT_INTERRUPTED } else { 0 };
     Ok((
-        console(&name, &mc, &stats, wall, pool.current_num_threads(), &dir),
+        console(
+            &name,
+            mc,
+            &stats,
+            Some((wall, pool.current_num_threads())),
+            &dir,
+        ),
         code,
     ))
 }
 
-fn catch_and_announce(name: &str, mc: &MonteCarlo, bar: &indicatif::ProgressBar) {
+/// Write a shard's file (nothing when interrupted: a partial shard would pass for a whole one).
+fn write_shard(
+    mc: &Plan,
+    shard: Shard,
+    samples: Vec<Sample>,
+    sha: &str,
+    dir: &Path,
+    wall: f64,
+) -> Result<(String, i32), CommandError> {
+    let name = shard.file_name();
+    if interrupted() {
+        return Ok((
+            format!(
+                "{}: shard {}/{} interrupted after {} samples; no shard file written (run it again)",
+                mc.name,
+                shard.index,
+                shard.count,
+                samples.len()
+            ),
+            EXIT_INTERRUPTED,
+        ));
+    }
+    let n = samples.len();
+    let file = ShardFile {
+        run: RunId {
+            kind: "montecarlo".into(),
+            problem_sha256: sha.into(),
+            ascent_version: env!("CARGO_PKG_VERSION").into(),
+            seed: mc.seed,
+            total: mc.samples,
+            shard_count: shard.count,
+        },
+        shard_index: shard.index,
+        plan: mc.clone(),
+        results: samples,
+    };
+    let bytes = json_bytes(&file).map_err(|e| encode_error(&e))?;
+    let path = write_atomic(dir, &name, &bytes)
+        .map_err(|e| CommandError::Io(format!("{}: {e}", dir.join(&name).display())))?;
+    Ok((
+        format!(
+            "{}: shard {}/{}: {n} samples in {wall:.2} s, written to {}",
+            mc.name,
+            shard.index,
+            shard.count,
+            path.display()
+        ),
+        0,
+    ))
+}
+
+/// Write the outputs of a whole run (its samples in index order) into `dir`: what
+/// `ascent montecarlo` writes, and what `ascent merge` writes from the shards.
+pub(super) fn write_run(
+    mc: &Plan,
+    samples: &[Sample],
+    sha: &str,
+    dir: &Path,
+) -> Result<String, CommandError> {
+    let stats = Statistics::of(mc, samples);
+    commit(write_outputs(mc, samples, &stats, sha)?, dir)?;
+    Ok(console(&mc.name, mc, &stats, None, dir))
+}
+
+fn catch_and_announce(name: &str, mc: &Plan, bar: &indicatif::ProgressBar) {
     super::catch_interrupt();
     bar.suspend(|| {
         eprintln!(
@@ -116,7 +202,7 @@ struct Statistics {
 }
 
 impl Statistics {
-    fn of(mc: &MonteCarlo, samples: &[Sample]) -> Self {
+    fn of(mc: &Plan, samples: &[Sample]) -> Self {
         let n = samples.len();
         let mut statuses = BTreeMap::new();
         for s in samples {
@@ -157,7 +243,7 @@ impl Statistics {
 }
 
 /// samples.csv: one row per sample.
-fn samples_csv(mc: &MonteCarlo, samples: &[Sample]) -> Result<Vec<u8>, CommandError> {
+fn samples_csv(mc: &Plan, samples: &[Sample]) -> Result<Vec<u8>, CommandError> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["index".to_string()];
     header.extend(mc.dispersions.iter().map(|d| d.path.clone()));
@@ -194,14 +280,14 @@ fn samples_csv(mc: &MonteCarlo, samples: &[Sample]) -> Result<Vec<u8>, CommandEr
 }
 
 /// statistics.json.
-fn statistics_json(name: &str, mc: &MonteCarlo, st: &Statistics, sha: &str) -> Value {
+fn statistics_json(mc: &Plan, st: &Statistics, sha: &str) -> Value {
     let outputs: serde_json::Map<String, Value> = st
         .outputs
         .iter()
         .map(|(q, m)| (q.clone(), json!(m)))
         .collect();
     json!({
-        "name": name,
+        "name": mc.name,
         "problem_sha256": sha,
         "ascent_version": env!("CARGO_PKG_VERSION"),
         "seed": mc.seed,
@@ -221,8 +307,7 @@ fn statistics_json(name: &str, mc: &MonteCarlo, st: &Statistics, sha: &str) -> V
 
 /// The output files.
 fn write_outputs(
-    name: &str,
-    mc: &MonteCarlo,
+    mc: &Plan,
     samples: &[Sample],
     st: &Statistics,
     sha: &str,
@@ -231,7 +316,7 @@ fn write_outputs(
     out.add("samples.csv", samples_csv(mc, samples)?);
     out.add(
         "statistics.json",
-        json_bytes(&statistics_json(name, mc, st, sha)).map_err(|e| encode_error(&e))?,
+        json_bytes(&statistics_json(mc, st, sha)).map_err(|e| encode_error(&e))?,
     );
     let mut figures: Vec<(&str, &str)> = Vec::new();
     let mut files: Vec<(&str, &str)> = vec![
@@ -247,21 +332,25 @@ fn write_outputs(
     if !st.footprints.is_empty() {
         out.add(
             "footprint.kml",
-            footprint_kml(name, mc, samples, st).into_bytes(),
+            footprint_kml(&mc.name, mc, samples, st).into_bytes(),
         );
         files.push((
             "footprint.kml",
             "impact points and 50/90/99 % ellipses per body (Google Earth)",
         ));
-        add_figure(&mut out, "impacts", &impacts_figure(name, mc, samples, st))?;
+        add_figure(
+            &mut out,
+            "impacts",
+            &impacts_figure(&mc.name, mc, samples, st),
+        )?;
         figures.push(("impacts.png", "Impact points and ellipses"));
     }
-    if let Some(fig) = distributions_figure(name, mc, samples) {
+    if let Some(fig) = distributions_figure(&mc.name, mc, samples) {
         add_figure(&mut out, "distributions", &fig)?;
         figures.push(("distributions.png", "Distributions"));
     }
     let page = html::page(
-        &format!("{name}: Monte Carlo"),
+        &format!("{}: Monte Carlo", mc.name),
         &report_sections(mc, st),
         &figures,
         &files,
@@ -295,7 +384,7 @@ fn share(p: &Probability) -> String {
     )
 }
 
-fn report_sections(mc: &MonteCarlo, st: &Statistics) -> String {
+fn report_sections(mc: &Plan, st: &Statistics) -> String {
     let mut rows = vec![
         (
             "samples".to_string(),
@@ -392,7 +481,7 @@ fn report_sections(mc: &MonteCarlo, st: &Statistics) -> String {
 }
 
 /// footprint.kml: per body, its ellipses and (up to [`KML_POINTS`]) impact points.
-fn footprint_kml(name: &str, mc: &MonteCarlo, samples: &[Sample], st: &Statistics) -> String {
+fn footprint_kml(name: &str, mc: &Plan, samples: &[Sample], st: &Statistics) -> String {
     use crate::report::escape;
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n");
     out.push_str(&format!("<name>{} footprints</name>\n", escape(name)));
@@ -430,12 +519,7 @@ fn footprint_kml(name: &str, mc: &MonteCarlo, samples: &[Sample], st: &Statistic
 }
 
 /// Impact points (km east and north of each body's mean) with their ellipses, a panel a body.
-fn impacts_figure(
-    name: &str,
-    mc: &MonteCarlo,
-    samples: &[Sample],
-    st: &Statistics,
-) -> plots::Figure {
+fn impacts_figure(name: &str, mc: &Plan, samples: &[Sample], st: &Statistics) -> plots::Figure {
     let panels: Vec<plots::Panel> = st
         .footprints
         .iter()
@@ -492,7 +576,7 @@ fn impacts_figure(
 }
 
 /// Histograms of the outputs (the requirements' quantities first), up to six.
-fn distributions_figure(name: &str, mc: &MonteCarlo, samples: &[Sample]) -> Option<plots::Figure> {
+fn distributions_figure(name: &str, mc: &Plan, samples: &[Sample]) -> Option<plots::Figure> {
     let mut order: Vec<usize> = mc
         .requirements
         .iter()
@@ -575,14 +659,16 @@ fn histogram(quantity: &str, v: &[f64]) -> Option<plots::Panel> {
 
 fn console(
     name: &str,
-    mc: &MonteCarlo,
+    mc: &Plan,
     st: &Statistics,
-    wall: f64,
-    threads: usize,
+    timing: Option<(f64, usize)>,
     dir: &Path,
 ) -> String {
+    let how = timing.map_or(" (merged from shards)".to_string(), |(wall, threads)| {
+        format!(" in {wall:.2} s on {threads} threads")
+    });
     let mut lines = vec![format!(
-        "{name}: {} of {} dispersed flights in {wall:.2} s on {threads} threads (seed {})",
+        "{name}: {} of {} dispersed flights{how} (seed {})",
         st.flown, mc.samples, mc.seed
     )];
     lines.push(format!("  ending as the stop says: {}", share(&st.success)));

@@ -191,7 +191,7 @@ pub fn optimum_rows(o: &Optimum) -> Vec<(String, String)> {
         let range = format!("{} to {}", number(b.lower), number(b.upper));
         rows.push((
             b.path.clone(),
-            match b.active {
+            match b.active.as_deref() {
                 Some(side) => format!(
                     "{} ON ITS {} BOUND ({range})",
                     number(b.value),
@@ -243,7 +243,7 @@ fn console(p: &Prepared, o: &Optimum, s: &Summary, wall: f64) -> String {
             "  {} = {}{}",
             b.path,
             b.value,
-            match b.active {
+            match b.active.as_deref() {
                 Some(side) => format!(
                     "  ON ITS {} BOUND ({} to {})",
                     side.to_uppercase(),

@@ -25,6 +25,99 @@ pub struct ParetoArgs {
     pub threads: Option<usize>,
     /// `--set` overrides.
     pub sets: Vec<String>,
+    /// Optimise every point from its own start (no warm-started chains).
+    pub independent: bool,
+    /// `K/N`: the points i with i mod N = K only, independently, into their shard file.
+    pub shard: Option<String>,
+}
+
+/// What a sweep's outputs are written from (a shard file carries it).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SweepPlan {
+    /// The problem as named on the command line.
+    pub name: String,
+    /// The optimisation.
+    pub spec: OptimiseSpec,
+    /// The sweep.
+    pub sweep: SweepSpec,
+    /// Independent mode.
+    pub independent: bool,
+}
+
+/// Write a sweep's outputs (its points in index order, the front marked) into `dir`: what
+/// `ascent pareto` writes and what `ascent merge` writes from the shards.
+pub(super) fn write_sweep(
+    plan: &SweepPlan,
+    points: &[Point],
+    dir: &Path,
+) -> Result<(), CommandError> {
+    let (name, spec, sweep) = (&plan.name, &plan.spec, &plan.sweep);
+    let fig = figure(name, spec, sweep, points);
+    let mut outputs = OutputSet::new();
+    outputs.add("pareto.csv", csv_bytes(spec, sweep, points)?);
+    outputs.add(
+        "pareto.svg",
+        plots::render_svg(&fig)
+            .map_err(|e| encode_error(&e))?
+            .into_bytes(),
+    );
+    outputs.add(
+        "pareto.png",
+        plots::render_png(&fig).map_err(|e| encode_error(&e))?,
+    );
+    outputs.add(
+        "pareto.md",
+        markdown(name, spec, sweep, points, plan.independent).into_bytes(),
+    );
+    commit(outputs, dir)
+}
+
+/// Write a shard's file of points (nothing when interrupted).
+fn write_shard(
+    plan: &SweepPlan,
+    shard: crate::batch::Shard,
+    points: Vec<(usize, Point)>,
+    sha: &str,
+    dir: &Path,
+    wall: f64,
+) -> Result<(String, i32), CommandError> {
+    if interrupted() {
+        return Ok((
+            format!(
+                "{}: shard {}/{} interrupted; no shard file written (run it again)",
+                plan.name, shard.index, shard.count
+            ),
+            EXIT_INTERRUPTED,
+        ));
+    }
+    let n = points.len();
+    let file = crate::batch::ShardFile {
+        run: crate::batch::RunId {
+            kind: "pareto".into(),
+            problem_sha256: sha.into(),
+            ascent_version: env!("CARGO_PKG_VERSION").into(),
+            seed: plan.spec.seed,
+            total: plan.sweep.count,
+            shard_count: shard.count,
+        },
+        shard_index: shard.index,
+        plan: plan.clone(),
+        results: points,
+    };
+    let bytes = crate::report::json_bytes(&file).map_err(|e| encode_error(&e))?;
+    let name = shard.file_name();
+    let path = crate::report::write_atomic(dir, &name, &bytes)
+        .map_err(|e| CommandError::Io(format!("{}: {e}", dir.join(&name).display())))?;
+    Ok((
+        format!(
+            "{}: shard {}/{}: {n} points in {wall:.1} s, written to {}",
+            plan.name,
+            shard.index,
+            shard.count,
+            path.display()
+        ),
+        0,
+    ))
 }
 
 /// The sweep of the command line (checked against the problem) or of the file.
@@ -122,10 +215,21 @@ fn csv_bytes(
 }
 
 /// pareto.md: the table and the picture.
-fn markdown(name: &str, spec: &OptimiseSpec, sweep: &SweepSpec, points: &[Point]) -> String {
+fn markdown(
+    name: &str,
+    spec: &OptimiseSpec,
+    sweep: &SweepSpec,
+    points: &[Point],
+    independent: bool,
+) -> String {
     let objective = objective_name(spec);
+    let method = if independent {
+        "each optimised from the file's own start (swarm, then SQP: the independent mode, whose points depend on their index alone)"
+    } else {
+        "warm-started from the neighbour, restarted globally where that failed, then repaired from converged neighbours"
+    };
     let mut md = format!(
-        "# Pareto sweep: {objective} against {}\n\nProblem `{name}`; {} points from {} to {}, every other design variable re-optimised at each (warm-started from the neighbour, restarted globally where that failed, then repaired from converged neighbours). {} of {} converged and verified; a point without a verified optimum has no objective.\n\n![Pareto front](pareto.png)\n\n| {} | {objective} | status | non-dominated | start or attempts |\n|---|---|---|---|---|\n",
+        "# Pareto sweep: {objective} against {}\n\nProblem `{name}`; {} points from {} to {}, every other design variable re-optimised at each ({method}). {} of {} converged and verified; a point without a verified optimum has no objective.\n\n![Pareto front](pareto.png)\n\n| {} | {objective} | status | non-dominated | start or attempts |\n|---|---|---|---|---|\n",
         sweep.path,
         sweep.count,
         sweep.from,
@@ -238,12 +342,10 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     };
     DesignProblem::new(value.clone(), source.clone(), &spec).map_err(invalid)?;
     let pool = thread_pool(args.threads)?;
-    let dir = prepare_out(
-        &args
-            .out
-            .clone()
-            .unwrap_or_else(|| default_out_dir(file, "pareto")),
-    )?;
+    let dir = prepare_out(&args.out.clone().unwrap_or_else(|| match args.shard {
+        Some(_) => default_out_dir(file, "pareto").join("shards"),
+        None => default_out_dir(file, "pareto"),
+    }))?;
     let bar = progress_bar(sweep.count as u64, "points");
     catch_interrupt();
     bar.suspend(|| {
@@ -252,39 +354,50 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
             sweep.path, sweep.count, sweep.from, sweep.to
         )
     });
+    let shard = args
+        .shard
+        .as_deref()
+        .map(crate::batch::Shard::parse)
+        .transpose()
+        .map_err(CommandError::Input)?;
+    let plan = SweepPlan {
+        name: name.clone(),
+        spec: spec.clone(),
+        sweep: sweep.clone(),
+        independent: args.independent || shard.is_some(),
+    };
     let started = std::time::Instant::now();
-    let points = pool
+    let tick = || bar.inc(1);
+    let indexed: Vec<(usize, Point)> = pool
         .install(|| {
-            pareto::sweep(
-                &value,
-                &source,
-                &spec,
-                &sweep,
-                &|| bar.inc(1),
-                Some(&INTERRUPTED),
-            )
+            if plan.independent {
+                let part = shard.unwrap_or(crate::batch::Shard::WHOLE);
+                pareto::sweep_independent(
+                    &value,
+                    &source,
+                    &spec,
+                    &sweep,
+                    part,
+                    &tick,
+                    Some(&INTERRUPTED),
+                )
+            } else {
+                pareto::sweep(&value, &source, &spec, &sweep, &tick, Some(&INTERRUPTED))
+                    .map(|p| p.into_iter().enumerate().collect())
+            }
         })
         .map_err(invalid)?;
     end_bar(&bar);
     let wall = started.elapsed().as_secs_f64();
-    let fig = figure(&name, &spec, &sweep, &points);
-    let mut outputs = OutputSet::new();
-    outputs.add("pareto.csv", csv_bytes(&spec, &sweep, &points)?);
-    outputs.add(
-        "pareto.svg",
-        plots::render_svg(&fig)
-            .map_err(|e| encode_error(&e))?
-            .into_bytes(),
-    );
-    outputs.add(
-        "pareto.png",
-        plots::render_png(&fig).map_err(|e| encode_error(&e))?,
-    );
-    outputs.add(
-        "pareto.md",
-        markdown(&name, &spec, &sweep, &points).into_bytes(),
-    );
-    commit(outputs, &dir)?;
+    if let Some(shard) = shard {
+        let sha = super::problem_sha256(&value);
+        return write_shard(&plan, shard, indexed, &sha, &dir, wall);
+    }
+    let mut points: Vec<Point> = indexed.into_iter().map(|(_, p)| p).collect();
+    if plan.independent {
+        pareto::mark_front(&mut points, sweep.prefer);
+    }
+    write_sweep(&plan, &points, &dir)?;
     let ok = points.iter().filter(|p| p.ok()).count();
     let code = if interrupted() {
         EXIT_INTERRUPTED

@@ -177,7 +177,7 @@ pub struct Summary {
 }
 
 /// One `--set PATH=VALUE` override, as recorded in the outputs.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Setting {
     /// Dotted path.
     pub path: String,

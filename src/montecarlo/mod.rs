@@ -12,6 +12,7 @@ use crate::problem::study::{Constraint, Op};
 use crate::problem::variants::Variants;
 use crate::problem::{paths, Problem, Source};
 use indicatif::ProgressBar;
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
@@ -37,7 +38,7 @@ pub const OUTPUTS: &[&str] = &[
 pub const VEHICLE: &str = "vehicle";
 
 /// One dispersed flight's result.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     /// Its index.
     pub index: usize,
@@ -50,7 +51,8 @@ pub struct Sample {
     pub message: Option<String>,
     /// Whether the flight ended as the problem's stop says.
     pub success: bool,
-    /// Each output (NaN where the flight has none).
+    /// Each output (NaN where the flight has none; `null` in JSON).
+    #[serde(with = "nan_as_null")]
     pub outputs: Vec<f64>,
     /// Whether it is in a lasting orbit (orbital flights).
     pub in_orbit: Option<bool>,
@@ -60,8 +62,12 @@ pub struct Sample {
     pub impacts: Vec<Option<(f64, f64)>>,
 }
 
-/// A Monte Carlo ready to fly.
-pub struct MonteCarlo {
+/// What a Monte Carlo is and reports: everything its outputs are written from (a shard file
+/// carries it, so that merged shards write what the whole run writes).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plan {
+    /// The problem's name.
+    pub name: String,
     /// The dispersions.
     pub dispersions: Vec<Dispersion>,
     /// The nominal values of the dispersed numbers.
@@ -81,6 +87,12 @@ pub struct MonteCarlo {
     pub bodies: Vec<String>,
     /// Whether the nominal flight is orbital (has an insertion).
     pub orbital: bool,
+}
+
+/// A Monte Carlo ready to fly.
+pub struct MonteCarlo {
+    /// What it is.
+    pub plan: Plan,
     variants: Variants,
     source: Arc<Source>,
 }
@@ -124,15 +136,18 @@ impl MonteCarlo {
             .map(|p| paths::get_number(value, p).map_err(|e| e.to_string()))
             .collect::<Result<Vec<f64>, String>>()?;
         Ok(MonteCarlo {
-            dispersions: typed.dispersions.clone(),
-            nominal,
-            seed: seed.unwrap_or(spec.seed),
-            samples: samples.unwrap_or(spec.samples),
-            requirements: spec.requirements,
-            rtol: spec.rtol,
-            outputs,
-            bodies,
-            orbital: s.insertion.is_some(),
+            plan: Plan {
+                name: typed.name.clone(),
+                dispersions: typed.dispersions.clone(),
+                nominal,
+                seed: seed.unwrap_or(spec.seed),
+                samples: samples.unwrap_or(spec.samples),
+                requirements: spec.requirements,
+                rtol: spec.rtol,
+                outputs,
+                bodies,
+                orbital: s.insertion.is_some(),
+            },
             variants: Variants::new(value, &paths),
             source,
         })
@@ -140,10 +155,11 @@ impl MonteCarlo {
 
     /// The dispersed inputs of sample `index`.
     pub fn inputs(&self, index: usize) -> Vec<f64> {
-        self.dispersions
+        self.plan
+            .dispersions
             .iter()
-            .zip(&self.nominal)
-            .map(|(d, &x)| d.apply(x, draw::offset(d, self.seed, index as u64)))
+            .zip(&self.plan.nominal)
+            .map(|(d, &x)| d.apply(x, draw::offset(d, self.plan.seed, index as u64)))
             .collect()
     }
 
@@ -156,23 +172,24 @@ impl MonteCarlo {
             status: "invalid".into(),
             message: None,
             success: false,
-            outputs: vec![f64::NAN; self.outputs.len()],
+            outputs: vec![f64::NAN; self.plan.outputs.len()],
             in_orbit: None,
             meets: false,
-            impacts: vec![None; self.bodies.len()],
+            impacts: vec![None; self.plan.bodies.len()],
         };
         let flown = self.variants.with(&inputs, |v| {
             let mut p = self
                 .source
                 .problem(v)
                 .map_err(|e| ("invalid", e.to_string()))?;
-            if let Some(r) = self.rtol {
+            if let Some(r) = self.plan.rtol {
                 p.integrator.rtol = r;
             }
             let f = flight::fly_with(&p, &options()).map_err(|e| ("failed", e.to_string()))?;
             let s = summary::summarise(&p.name, &f, "");
             let sv = serde_json::to_value(&s).map_err(|e| ("failed", e.to_string()))?;
             let outputs: Vec<f64> = self
+                .plan
                 .outputs
                 .iter()
                 .map(|q| summary::quantity(&sv, v, q).unwrap_or(f64::NAN))
@@ -191,8 +208,9 @@ impl MonteCarlo {
                 out.message = f.message.clone();
                 out.in_orbit = s.insertion.as_ref().and_then(|i| i.in_orbit);
                 out.meets = f.status.is_success()
-                    && self.requirements.iter().all(|r| {
+                    && self.plan.requirements.iter().all(|r| {
                         let q = outputs[self
+                            .plan
                             .outputs
                             .iter()
                             .position(|o| *o == r.quantity)
@@ -212,7 +230,8 @@ impl MonteCarlo {
 
     /// Where each body came down in flight `f`.
     fn impacts(&self, f: &flight::Flight) -> Vec<Option<(f64, f64)>> {
-        self.bodies
+        self.plan
+            .bodies
             .iter()
             .map(|b| {
                 if b == VEHICLE {
@@ -237,10 +256,12 @@ impl MonteCarlo {
         stop: Option<&AtomicBool>,
         bar: Option<&ProgressBar>,
     ) -> Vec<Sample> {
-        batch::run(&shard.indices(self.samples), stop, bar, |i| self.sample(i))
-            .into_iter()
-            .map(|(_, s)| s)
-            .collect()
+        batch::run(&shard.indices(self.plan.samples), stop, bar, |i| {
+            self.sample(i)
+        })
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect()
     }
 }
 
@@ -251,5 +272,19 @@ fn options() -> FlyOptions {
         coast: true,
         drops: true,
         ..Default::default()
+    }
+}
+
+/// A list of numbers with NaN written as `null` (JSON has no NaN) and read back.
+mod nan_as_null {
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(v.iter().map(|x| x.is_finite().then_some(*x)))
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        let v: Vec<Option<f64>> = Vec::deserialize(d)?;
+        Ok(v.into_iter().map(|x| x.unwrap_or(f64::NAN)).collect())
     }
 }

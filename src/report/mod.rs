@@ -20,6 +20,35 @@ pub struct OutputSet {
     files: Vec<(String, Vec<u8>)>,
 }
 
+/// `bytes` written and synced to a temporary file in `dir`, to be renamed to `name`.
+fn stage(dir: &Path, name: &str, bytes: &[u8]) -> std::io::Result<tempfile::NamedTempFile> {
+    let mut tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".tmp")
+        .tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    // Temporary files are created private; results are ordinary readable files.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        tmp.as_file()
+            .set_permissions(std::fs::Permissions::from_mode(0o644))?;
+    }
+    Ok(tmp)
+}
+
+/// Write one file atomically (a temporary file renamed into place), outside any output set's
+/// record: a shard among others' shards.
+pub fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let path = dir.join(name);
+    stage(dir, name, bytes)?
+        .persist(&path)
+        .map_err(|e| e.error)?;
+    Ok(path)
+}
+
 impl OutputSet {
     /// An empty set.
     pub fn new() -> Self {
@@ -53,20 +82,7 @@ impl OutputSet {
             .map(|(n, b)| (n.as_str(), b.as_slice()))
             .chain([(MANIFEST, manifest.as_bytes())])
         {
-            let mut tmp = tempfile::Builder::new()
-                .prefix(&format!(".{name}."))
-                .suffix(".tmp")
-                .tempfile_in(dir)?;
-            tmp.write_all(bytes)?;
-            tmp.as_file().sync_all()?;
-            // Temporary files are created private; results are ordinary readable files.
-            #[cfg(unix)]
-            {
-                use std::os::unix::fs::PermissionsExt;
-                tmp.as_file()
-                    .set_permissions(std::fs::Permissions::from_mode(0o644))?;
-            }
-            staged.push((tmp, dir.join(name)));
+            staged.push((stage(dir, name, bytes)?, dir.join(name)));
         }
         let stale: Vec<String> = std::fs::read_to_string(dir.join(MANIFEST))
             .unwrap_or_default()

@@ -1,11 +1,11 @@
 //! The record of a run, as written to `optimum.json`.
 
 use crate::optimise::spec::Op;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// The record of a run, as written to `optimum.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Optimum {
     /// `converged` (the first-order conditions hold and the re-flight agrees), or what it is
     /// instead: `unverified`, `stalled`, `infeasible`, `max_iterations`, `max_evaluations`,
@@ -37,6 +37,7 @@ pub struct Optimum {
     /// The objective at the optimum.
     pub objective: ObjectiveRecord,
     /// Design variable path -> value.
+    #[serde(deserialize_with = "nan::map")]
     pub design: BTreeMap<String, f64>,
     /// Each design variable with its bounds, and which bound it ends on: an optimum on a bound
     /// is a statement about the bound.
@@ -48,12 +49,12 @@ pub struct Optimum {
     /// The re-flight.
     pub verification: Verification,
     /// The `--set` overrides the run was made with (none: the file as written).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<crate::flight::summary::Setting>,
 }
 
 /// The objective.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ObjectiveRecord {
     /// `minimise`, `maximise` or `fit`.
     pub kind: String,
@@ -61,41 +62,49 @@ pub struct ObjectiveRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub quantity: Option<String>,
     /// Its value (the sum of squared normalised residuals for fits).
+    #[serde(deserialize_with = "nan::f64")]
     pub value: f64,
     /// Fit terms at the optimum.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub fit: Vec<FitRecord>,
 }
 
 /// One fit term.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FitRecord {
     /// Quantity.
     pub quantity: String,
     /// Observed.
+    #[serde(deserialize_with = "nan::f64")]
     pub target: f64,
     /// Uncertainty.
+    #[serde(deserialize_with = "nan::f64")]
     pub sigma: f64,
     /// Flown.
+    #[serde(deserialize_with = "nan::f64")]
     pub value: f64,
     /// (value - target) / sigma.
+    #[serde(deserialize_with = "nan::f64")]
     pub residual: f64,
 }
 
 /// A design variable against its bounds.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct BoundRecord {
     /// Dotted path.
     pub path: String,
     /// Value at the optimum.
+    #[serde(deserialize_with = "nan::f64")]
     pub value: f64,
     /// Lower bound.
+    #[serde(deserialize_with = "nan::f64")]
     pub lower: f64,
     /// Upper bound.
+    #[serde(deserialize_with = "nan::f64")]
     pub upper: f64,
     /// `lower` or `upper` when the value is on that bound (within 1e-6 of the bounds' width),
     /// else null.
-    pub active: Option<&'static str>,
+    pub active: Option<String>,
 }
 
 impl BoundRecord {
@@ -108,9 +117,9 @@ impl BoundRecord {
             lower,
             upper,
             active: if value <= lower + tol {
-                Some("lower")
+                Some("lower".into())
             } else if value >= upper - tol {
-                Some("upper")
+                Some("upper".into())
             } else {
                 None
             },
@@ -119,24 +128,27 @@ impl BoundRecord {
 }
 
 /// One constraint.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ConstraintRecord {
     /// Quantity.
     pub quantity: String,
     /// Operator.
     pub op: Op,
     /// Bound.
+    #[serde(deserialize_with = "nan::f64")]
     pub bound: f64,
     /// Value at the optimum.
+    #[serde(deserialize_with = "nan::f64")]
     pub value: f64,
     /// Lagrange multiplier (objective units per constraint-scale unit; 0 when inactive).
+    #[serde(deserialize_with = "nan::f64")]
     pub multiplier: f64,
     /// Within the constraint tolerance.
     pub satisfied: bool,
 }
 
 /// KKT residuals at the optimum (null where they could not be measured).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Kkt {
     /// ||grad f + J' lambda||_inf over the free variables, scaled objective per unit box.
     pub stationarity: Option<f64>,
@@ -146,13 +158,14 @@ pub struct Kkt {
     /// Largest scaled violation.
     pub max_violation: Option<f64>,
     /// The tolerance it is held to (`optimise.sqp.constraint_tolerance`).
+    #[serde(deserialize_with = "nan::f64")]
     pub constraint_tolerance: f64,
     /// Largest |lambda c| over the inequalities, scaled objective.
     pub complementarity: Option<f64>,
 }
 
 /// The swarm stage.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct SwarmRecord {
     /// Generations run after the first.
     pub generations: u64,
@@ -171,18 +184,19 @@ pub struct SwarmRecord {
 }
 
 /// One function's noise.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct NoiseEstimate {
     /// The function (`objective` or the constraint's quantity).
     pub function: String,
     /// Standard deviation, in the optimiser's units (objective as minimised; constraints scaled).
+    #[serde(deserialize_with = "nan::f64")]
     pub sigma: f64,
     /// In words: the estimate and the difference order it came from, or why there is none.
     pub estimate: String,
 }
 
 /// The noise probe.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct NoiseRecord {
     /// How it was measured.
     pub method: String,
@@ -198,9 +212,10 @@ pub struct NoiseRecord {
 }
 
 /// The optimum re-flown at a tighter tolerance.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Verification {
     /// Tolerance factor of the re-flight.
+    #[serde(deserialize_with = "nan::f64")]
     pub tolerance_factor: f64,
     /// Objective at the run's tolerance.
     pub objective: Option<f64>,
@@ -213,8 +228,26 @@ pub struct Verification {
     /// Largest scaled violation at the tight tolerance.
     pub max_violation_tight: Option<f64>,
     /// The tolerance they are held to.
+    #[serde(deserialize_with = "nan::f64")]
     pub tolerance: f64,
     /// Why a re-flight could not be measured, if one could not.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<String>,
+}
+
+/// Numbers written by serde_json, where NaN becomes `null`, read back (null as NaN).
+mod nan {
+    use serde::{Deserialize, Deserializer};
+    use std::collections::BTreeMap;
+
+    pub fn f64<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+    }
+
+    pub fn map<'de, D: Deserializer<'de>>(d: D) -> Result<BTreeMap<String, f64>, D::Error> {
+        let m: BTreeMap<String, Option<f64>> = BTreeMap::deserialize(d)?;
+        Ok(m.into_iter()
+            .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
+            .collect())
+    }
 }
