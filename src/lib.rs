@@ -22,3 +22,4 @@ pub mod propulsion;
 pub mod report;
 pub mod vehicle;
 pub mod wind;
+pub mod windweight;

@@ -74,6 +74,24 @@ enum Command {
         #[arg(long)]
         shard: Option<String>,
     },
+    /// Launcher settings for today's wind (the Lewis method, refined by flights through the
+    /// measured profile): settings.json, weighting.csv and plot, the corrected flight.
+    Windweight {
+        /// The problem file (an unguided rocket launched from a rail).
+        problem: PathBuf,
+        /// The measured profile: CSV with altitude_m, speed_m_s, from_deg.
+        #[arg(long)]
+        wind: PathBuf,
+        /// Output directory (default results/<problem stem>/windweight/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Miss below which the refinement stops, m (default 100).
+        #[arg(long)]
+        tolerance_m: Option<f64>,
+        /// Override a number: --set path=value (repeatable).
+        #[arg(long)]
+        set: Vec<String>,
+    },
     /// Put the shard files of a batch run together: writes what the whole run writes.
     Merge {
         /// The folder of shard files.
@@ -263,6 +281,21 @@ fn main() -> ExitCode {
                 shard,
             };
             finish(commands::montecarlo(&problem, &args))
+        }
+        Command::Windweight {
+            problem,
+            wind,
+            out,
+            tolerance_m,
+            set,
+        } => {
+            let args = commands::WindWeightArgs {
+                wind,
+                out,
+                tolerance_m,
+                sets: set,
+            };
+            finish(commands::windweight(&problem, &args))
         }
         Command::Merge { dir, out } => finish(commands::merge(&dir, out.as_deref())),
         Command::Gallery { root } => finish(commands::gallery(root.as_deref())),

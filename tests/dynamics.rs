@@ -133,15 +133,11 @@ fn powered_ascent_in_a_wind_agrees_with_the_cartesian_formulation() {
     // Drag and a weathercocking thrust axis on the air-relative velocity, through a sheared
     // profile, in both formulations.
     let mut p = load("aerobee150a.json");
-    p.environment.wind = Some(problem::Wind {
-        speed_m_s: Some(problem::OneOrMany::Many(vec![4.0, 15.0, 30.0])),
-        from_deg: Some(problem::OneOrMany::Many(vec![250.0, 300.0, 20.0])),
-        altitude_m: Some(vec![0.0, 5_000.0, 15_000.0]),
-        file: None,
-        scale: 1.0,
-        notes: Vec::new(),
-        loaded: None,
-    });
+    p.environment.wind = Some(problem::Wind::table(
+        vec![0.0, 5_000.0, 15_000.0],
+        vec![4.0, 15.0, 30.0],
+        vec![250.0, 300.0, 20.0],
+    ));
     let (model, cfg, y0) = sustainer_burning(&p, 300.0, 75.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();

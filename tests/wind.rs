@@ -6,7 +6,7 @@ mod common;
 use ascent::dynamics::frames;
 use ascent::dynamics::spherical::{self, SphericalState};
 use ascent::flight::{self, Model};
-use ascent::problem::{self, OneOrMany, Wind};
+use ascent::problem::{self, Wind};
 use common::*;
 use nalgebra::Vector3;
 use std::path::Path;
@@ -18,15 +18,7 @@ fn load(name: &str) -> problem::Problem {
 }
 
 fn constant(speed: f64, from_deg: f64) -> Wind {
-    Wind {
-        speed_m_s: Some(OneOrMany::One(speed)),
-        from_deg: Some(OneOrMany::One(from_deg)),
-        altitude_m: None,
-        file: None,
-        scale: 1.0,
-        notes: Vec::new(),
-        loaded: None,
-    }
+    Wind::constant(speed, from_deg)
 }
 
 /// The impact point (geodetic latitude, longitude, deg) and downrange (m) of a flight.

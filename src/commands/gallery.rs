@@ -1,7 +1,8 @@
 //! `ascent gallery`: regenerate the committed outputs of the canonical runs.
 
 use super::{
-    montecarlo, optimise, pareto, simulate, CommandError, MonteCarloArgs, OptimiseArgs, ParetoArgs,
+    montecarlo, optimise, pareto, simulate, windweight, CommandError, MonteCarloArgs, OptimiseArgs,
+    ParetoArgs, WindWeightArgs,
 };
 use std::path::{Path, PathBuf};
 
@@ -34,7 +35,7 @@ fn checkout(root: Option<&Path>) -> Result<PathBuf, CommandError> {
 
 /// Regenerate `results/` of the checkout: the Aerobee reconstruction, the leo_cubesat optimum
 /// and its Pareto sweep of payload against launch elevation, the Monte Carlos of the Aerobee and
-/// of the leo_cubesat optimum, the SS-520-5 flight, the SS-520-4
+/// of the leo_cubesat optimum, the Aerobee's wind weighting through the example sounding, the SS-520-5 flight, the SS-520-4
 /// and two-stage SS-520 checks and the reference orbit. The exit code is the worst of the runs'.
 pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
     let root = checkout(root)?;
@@ -72,6 +73,15 @@ pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
         lines.push(text);
         code = code.max(c);
     }
+    // Launcher settings for the Aerobee through the example sounding.
+    let args = WindWeightArgs {
+        wind: root.join("problems/winds/example_sounding.csv"),
+        out: Some(out("aerobee150a", "windweight")),
+        ..Default::default()
+    };
+    let (text, c) = windweight(&problem("aerobee150a"), &args)?;
+    lines.push(text);
+    code = code.max(c);
     for name in ["ss520_5", "ss520_4", "ss520_sounding", "orbit_leo"] {
         let (text, ok) = simulate(&problem(name), Some(&out(name, "simulate")), &[])?;
         lines.push(text);

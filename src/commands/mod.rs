@@ -16,6 +16,7 @@ mod optimise;
 mod outputs;
 mod pareto;
 mod simulate;
+mod windweight;
 
 pub use atmosphere::atmosphere;
 pub use gallery::gallery;
@@ -25,6 +26,7 @@ pub use optimise::{optimise, OptimiseArgs};
 pub use outputs::{flight_outputs, human_summary};
 pub use pareto::{pareto, ParetoArgs, SweepPlan};
 pub use simulate::simulate;
+pub use windweight::{windweight, WindWeightArgs};
 
 use crate::flight::summary::Setting;
 use crate::problem::{self, ProblemError};

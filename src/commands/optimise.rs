@@ -121,6 +121,59 @@ fn run_optimiser(p: &mut Prepared) -> (Outcome, f64) {
     (outcome, started.elapsed().as_secs_f64())
 }
 
+/// A chance-constrained optimum's verification: an independent Monte Carlo (its own seed and
+/// sample count) of the optimum's problem; the optimum is `unverified` when the share meeting
+/// the requirements falls short of the required one.
+fn verify_chance(p: &Prepared, outcome: &mut Outcome) -> Result<(), CommandError> {
+    let Some(ch) = &p.spec.chance else {
+        return Ok(());
+    };
+    let (typed, value) = p.design.problem_at(&outcome.x).map_err(CommandError::Run)?;
+    let source = p.design.source();
+    let mc =
+        crate::montecarlo::MonteCarlo::new(&value, &typed, source, Some(ch.samples), Some(ch.seed))
+            .map_err(CommandError::Run)?;
+    let samples = p
+        .pool
+        .install(|| mc.run(crate::batch::Shard::WHOLE, Some(&INTERRUPTED), None));
+    let met = samples.iter().filter(|s| s.meets).count();
+    let prob = crate::montecarlo::statistics::probability(met, samples.len());
+    let passed = prob.estimate >= ch.probability;
+    let o = &mut outcome.optimum;
+    o.chance = Some(crate::optimise::run::ChanceRecord {
+        samples: samples.len(),
+        seed: ch.seed,
+        requirements: mc
+            .plan
+            .requirements
+            .iter()
+            .map(|r| format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)))
+            .collect(),
+        required: ch.probability,
+        successes: met,
+        probability: prob.estimate,
+        wilson_low_95: prob.wilson_low_95,
+        wilson_high_95: prob.wilson_high_95,
+        passed,
+    });
+    if !passed && o.verified {
+        o.verified = false;
+        o.status = "unverified".into();
+        o.reason = format!(
+            "{}; but an independent Monte Carlo of {} flights (seed {}) puts {:.1} % (Wilson {:.1}-{:.1} %) meeting the requirements, below the {:.0} % required",
+            o.reason,
+            samples.len(),
+            ch.seed,
+            100.0 * prob.estimate,
+            100.0 * prob.wilson_low_95,
+            100.0 * prob.wilson_high_95,
+            100.0 * ch.probability
+        );
+        outcome.success = false;
+    }
+    Ok(())
+}
+
 /// The record, the history, the optimised problem and the optimum's flight, written together.
 fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandError> {
     let (p_opt, v_opt) = p.design.problem_at(&outcome.x).map_err(CommandError::Run)?;
@@ -155,6 +208,21 @@ fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandErro
     Ok(s)
 }
 
+/// The verification Monte Carlo in words.
+fn chance_line(c: &crate::optimise::run::ChanceRecord) -> String {
+    format!(
+        "independent Monte Carlo: {:.1} % of {} flights (seed {}; Wilson 95 % {:.1}-{:.1} %) meet {}; required {:.0} %: {}",
+        100.0 * c.probability,
+        c.samples,
+        c.seed,
+        100.0 * c.wilson_low_95,
+        100.0 * c.wilson_high_95,
+        c.requirements.join(" and "),
+        100.0 * c.required,
+        if c.passed { "passed" } else { "FAILED" }
+    )
+}
+
 /// The optimum as rows for the report: status and why, design against bounds, constraints.
 pub fn optimum_rows(o: &Optimum) -> Vec<(String, String)> {
     let mut rows = vec![
@@ -187,6 +255,9 @@ pub fn optimum_rows(o: &Optimum) -> Vec<(String, String)> {
             ),
         ),
     ];
+    if let Some(c) = &o.chance {
+        rows.push(("chance verification".into(), chance_line(c)));
+    }
     for b in &o.bounds {
         let range = format!("{} to {}", number(b.lower), number(b.upper));
         rows.push((
@@ -238,6 +309,9 @@ fn console(p: &Prepared, o: &Optimum, s: &Summary, wall: f64) -> String {
         "  objective ({}) = {}",
         o.objective.kind, o.objective.value
     ));
+    if let Some(c) = &o.chance {
+        text.push(format!("  {}", chance_line(c)));
+    }
     for b in &o.bounds {
         text.push(format!(
             "  {} = {}{}",
@@ -273,7 +347,10 @@ fn console(p: &Prepared, o: &Optimum, s: &Summary, wall: f64) -> String {
 /// not, 130 interrupted; 2 and 3 as errors).
 pub fn optimise(file: &Path, args: &OptimiseArgs) -> Result<(String, i32), CommandError> {
     let mut p = prepare(file, args)?;
-    let (outcome, wall) = run_optimiser(&mut p);
+    let (mut outcome, wall) = run_optimiser(&mut p);
+    if !(outcome.interrupted || interrupted()) {
+        verify_chance(&p, &mut outcome)?;
+    }
     let s = write_outputs(&p, &outcome)?;
     let code = if outcome.interrupted || interrupted() {
         EXIT_INTERRUPTED

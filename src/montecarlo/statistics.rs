@@ -53,6 +53,29 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[lo] + f * (sorted[hi] - sorted[lo])
 }
 
+/// The Harrell-Davis estimate of the `q`-th percentile (0-100) of sorted values: a weighted
+/// mean of every order statistic, the weights those of a beta distribution (a = p (n + 1),
+/// b = (1 - p)(n + 1)) over the intervals ((i - 1)/n, i/n]. Under common random numbers it is
+/// far smoother in the design than the two-point interpolation of [`percentile`] (whose slope
+/// jumps whenever two samples cross), which is what finite differences need.
+pub fn harrell_davis(sorted: &[f64], q: f64) -> f64 {
+    let n = sorted.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    let p = (q / 100.0).clamp(0.0, 1.0);
+    let (a, b) = (p * (n + 1) as f64, (1.0 - p) * (n + 1) as f64);
+    let cdf = |x: f64| statrs::function::beta::beta_reg(a, b, x.clamp(0.0, 1.0));
+    let mut previous = 0.0;
+    let mut sum = 0.0;
+    for (i, &x) in sorted.iter().enumerate() {
+        let c = cdf((i + 1) as f64 / n as f64);
+        sum += (c - previous) * x;
+        previous = c;
+    }
+    sum
+}
+
 /// The moments of the finite values; `None` if there are none.
 pub fn moments(values: &[f64]) -> Option<Moments> {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
@@ -322,6 +345,25 @@ mod tests {
         assert!(lo == 0.0 && (hi - 0.277_532).abs() < 1e-5, "{hi}");
         let (lo, hi) = wilson(5, 10, Z95);
         assert!((lo - 0.236_593).abs() < 1e-5 && (hi - 0.763_407).abs() < 1e-5);
+    }
+
+    #[test]
+    fn harrell_davis_is_the_median_of_a_symmetric_sample_and_near_a_normal_quantile() {
+        let v: Vec<f64> = (1..=9).map(f64::from).collect();
+        assert!((harrell_davis(&v, 50.0) - 5.0).abs() < 1e-12);
+        // 2,001 evenly spaced normal quantiles: the 5th percentile is -1.645.
+        let n = 2001;
+        let z: Vec<f64> = (1..=n)
+            .map(|i| {
+                let u = i as f64 / (n + 1) as f64;
+                statrs::function::erf::erf_inv(2.0 * u - 1.0) * std::f64::consts::SQRT_2
+            })
+            .collect();
+        assert!(
+            (harrell_davis(&z, 5.0) + 1.644_854).abs() < 5e-3,
+            "{}",
+            harrell_davis(&z, 5.0)
+        );
     }
 
     #[test]

@@ -5,6 +5,7 @@ use super::nlp::{EvalError, Kind, Nlp, Point};
 use super::spec::{Constraint, Op, OptimiseSpec};
 use crate::flight::summary::{self, Summary};
 use crate::flight::{self, FlyOptions};
+use crate::problem::dispersion::Dispersion;
 use crate::problem::variants::Variants;
 use crate::problem::{paths, study, Issue, Problem, Source};
 use indicatif::ProgressBar;
@@ -60,9 +61,27 @@ pub struct DesignProblem {
     coast: bool,
     evaluations: AtomicUsize,
     progress: Option<ProgressBar>,
+    /// The chance constraints' dispersed flights (common random numbers), if any.
+    chance: Option<Chance>,
     /// Set from outside (Ctrl-C): evaluations then fail at once, so that every stage (a swarm's
     /// generation, a gradient) ends promptly and the run keeps its best point.
     stop: Option<&'static AtomicBool>,
+}
+
+/// The dispersed flights chance constraints are taken over: the same samples for every design.
+struct Chance {
+    /// Trees with the variables and the dispersed numbers written in.
+    variants: Variants,
+    /// For each written path: the variable it is (its index in the design), if it is one.
+    variable: Vec<Option<usize>>,
+    /// For each written path: its value in the file.
+    file_value: Vec<f64>,
+    /// For each written path: its dispersion, if dispersed.
+    dispersion: Vec<Option<Dispersion>>,
+    /// Offsets of each sample, per written path (0 where not dispersed).
+    offsets: Vec<Vec<f64>>,
+    /// The percentile constraints: (constraint index, percentile, samples).
+    constraints: Vec<(usize, f64, usize)>,
 }
 
 /// Does a summary quantity depend on the coast after insertion (the revolution of the in-orbit
@@ -145,6 +164,7 @@ impl DesignProblem {
         } || spec.constraints.iter().any(|c| needs_coast(&c.quantity));
         let paths: Vec<String> = spec.variables.iter().map(|v| v.path.clone()).collect();
         let variants = Variants::new(&base, &paths);
+        let chance = Chance::new(&base, &typed, spec, &paths);
         Ok(DesignProblem {
             variants,
             base,
@@ -160,6 +180,7 @@ impl DesignProblem {
             coast,
             evaluations: AtomicUsize::new(0),
             progress: None,
+            chance,
             stop: None,
         })
     }
@@ -172,6 +193,11 @@ impl DesignProblem {
     /// Make evaluations fail at once when `stop` is set.
     pub fn set_stop(&mut self, stop: Option<&'static AtomicBool>) {
         self.stop = stop;
+    }
+
+    /// Where the problem's files are read from.
+    pub fn source(&self) -> Arc<Source> {
+        self.source.clone()
     }
 
     /// Flights flown so far.
@@ -342,7 +368,8 @@ impl DesignProblem {
         tolerance_factor: f64,
     ) -> Result<(Measured, Value, Value), EvalError> {
         let (f, s, v) = self.fly(x, tolerance_factor, false)?;
-        let m = self.measure(&f, &s, &v)?;
+        let mut m = self.measure(&f, &s, &v)?;
+        self.apply_chance(x, tolerance_factor, &mut m)?;
         let sv = serde_json::to_value(&s)
             .map_err(|e| EvalError(format!("cannot read the flight's summary: {e}")))?;
         Ok((m, sv, v))
@@ -384,6 +411,92 @@ impl DesignProblem {
             .collect()
     }
 
+    /// Replace each chance constraint's nominal value in `m` by its percentile over the
+    /// dispersed flights of design `x`.
+    fn apply_chance(
+        &self,
+        x: &[f64],
+        tolerance_factor: f64,
+        m: &mut Measured,
+    ) -> Result<(), EvalError> {
+        let Some(ch) = &self.chance else {
+            return Ok(());
+        };
+        let n = ch.offsets.len();
+        let indices: Vec<usize> = (0..n).collect();
+        let flown = crate::batch::run(&indices, self.stop, None, |i| {
+            self.chance_sample(ch, x, i, tolerance_factor)
+        });
+        if flown.len() < n {
+            return Err(EvalError("stopped from outside (Ctrl-C)".into()));
+        }
+        for (k, &(ci, pct, count)) in ch.constraints.iter().enumerate() {
+            let c = &self.constraints[ci];
+            let mut q: Vec<f64> = flown
+                .iter()
+                .take(count)
+                .filter_map(|(_, v)| v.as_ref().map(|v| v[k]))
+                .collect();
+            let failed = count.min(n) - q.len();
+            let Some(worst) = (match c.op {
+                Op::AtLeast => q.iter().copied().reduce(f64::min),
+                _ => q.iter().copied().reduce(f64::max),
+            }) else {
+                return Err(EvalError(format!(
+                    "no dispersed flight of the design {} gives {}",
+                    self.describe(x),
+                    c.quantity
+                )));
+            };
+            // A failed flight counts as the worst of the others (it cannot help the constraint).
+            q.extend(std::iter::repeat_n(worst, failed));
+            q.sort_by(f64::total_cmp);
+            let value = crate::montecarlo::statistics::harrell_davis(&q, pct);
+            m.constraint_values[ci] = value;
+            m.scaled[ci] = match c.op {
+                Op::AtMost | Op::Equal => (value - c.value) / self.scales[ci],
+                Op::AtLeast => (c.value - value) / self.scales[ci],
+            };
+        }
+        Ok(())
+    }
+
+    /// The chance constraints' quantities in dispersed flight `i` of design `x` (`None`: the
+    /// flight failed or lacks one).
+    fn chance_sample(
+        &self,
+        ch: &Chance,
+        x: &[f64],
+        i: usize,
+        tolerance_factor: f64,
+    ) -> Option<Vec<f64>> {
+        let values: Vec<f64> = (0..ch.variable.len())
+            .map(|k| {
+                let v = ch.variable[k].map_or(ch.file_value[k], |j| x[j]);
+                match &ch.dispersion[k] {
+                    Some(d) => d.apply(v, ch.offsets[i][k]),
+                    None => v,
+                }
+            })
+            .collect();
+        ch.variants
+            .with(&values, |v| {
+                let (_, s) = self.fly_value(v, x, tolerance_factor, false).ok()?;
+                let sv = serde_json::to_value(&s).ok()?;
+                ch.constraints
+                    .iter()
+                    .map(|&(ci, _, _)| quantity(&sv, v, &self.constraints[ci].quantity))
+                    .collect::<Option<Vec<f64>>>()
+            })
+            .ok()
+            .flatten()
+    }
+
+    /// The dispersed flights per evaluation (0 without chance constraints).
+    pub fn chance_samples(&self) -> usize {
+        self.chance.as_ref().map_or(0, |c| c.offsets.len())
+    }
+
     /// A copy that flies at a different tolerance (for verification).
     pub fn set_tolerance_factor(&mut self, factor: f64) {
         self.tolerance_factor = factor;
@@ -410,11 +523,72 @@ impl Nlp for DesignProblem {
         }
         self.with_design(x, |v| {
             let (f, s) = self.fly_value(v, x, self.tolerance_factor, false)?;
-            let m = self.measure(&f, &s, v)?;
+            let mut m = self.measure(&f, &s, v)?;
+            self.apply_chance(x, self.tolerance_factor, &mut m)?;
             Ok(Point {
                 f: m.objective,
                 c: m.scaled,
             })
+        })
+    }
+}
+
+impl Chance {
+    /// The dispersed flights of `spec`'s percentile constraints, if it has any.
+    fn new(
+        base: &Value,
+        typed: &Problem,
+        spec: &OptimiseSpec,
+        variables: &[String],
+    ) -> Option<Chance> {
+        let constraints: Vec<(usize, f64, usize)> = spec
+            .constraints
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| {
+                c.percentile
+                    .map(|p| (i, p, c.samples.unwrap_or(study::DEFAULT_CHANCE_SAMPLES)))
+            })
+            .collect();
+        if constraints.is_empty() {
+            return None;
+        }
+        let mut paths: Vec<String> = variables.to_vec();
+        for d in &typed.dispersions {
+            if !paths.contains(&d.path) {
+                paths.push(d.path.clone());
+            }
+        }
+        let dispersion: Vec<Option<Dispersion>> = paths
+            .iter()
+            .map(|p| typed.dispersions.iter().find(|d| d.path == *p).cloned())
+            .collect();
+        let seed = typed.montecarlo.as_ref().map_or(1, |m| m.seed);
+        let n = constraints.iter().map(|c| c.2).max().unwrap_or(0);
+        let offsets = (0..n)
+            .map(|i| {
+                dispersion
+                    .iter()
+                    .map(|d| {
+                        d.as_ref()
+                            .map_or(0.0, |d| crate::montecarlo::draw::offset(d, seed, i as u64))
+                    })
+                    .collect()
+            })
+            .collect();
+        Some(Chance {
+            variants: Variants::new(base, &paths),
+            variable: paths
+                .iter()
+                .map(|p| variables.iter().position(|v| v == p))
+                .collect(),
+            file_value: paths
+                .iter()
+                .map(|p| paths::get_number(base, p).unwrap_or(f64::NAN))
+                .collect(),
+            dispersion,
+            offsets,
+            constraints,
         })
     }
 }

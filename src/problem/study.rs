@@ -37,7 +37,36 @@ pub struct OptimiseSpec {
     /// tighter tolerance, before the result is called unverified (default 1e-5).
     #[serde(default = "default_verify")]
     pub verify_tolerance: f64,
+    /// The independent Monte Carlo that verifies a chance-constrained optimum.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chance: Option<ChanceSpec>,
 }
+
+/// The independent Monte Carlo that verifies a chance-constrained optimum: the share of its
+/// flights meeting the problem's `montecarlo.requirements` must be at least `probability`, or
+/// the optimum is `unverified`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChanceSpec {
+    /// The share required (0-1).
+    pub probability: f64,
+    /// Flights (default 2,000).
+    #[serde(default = "default_chance_samples")]
+    pub samples: usize,
+    /// Seed, other than the optimisation's samples' (default 1,000,001).
+    #[serde(default = "default_chance_seed")]
+    pub seed: u64,
+}
+
+fn default_chance_samples() -> usize {
+    2000
+}
+fn default_chance_seed() -> u64 {
+    1_000_001
+}
+
+/// Default dispersed flights of a chance constraint.
+pub const DEFAULT_CHANCE_SAMPLES: usize = 200;
 
 fn default_seed() -> u64 {
     1
@@ -109,6 +138,14 @@ pub struct Constraint {
     /// Scale of the constraint (default: |value|, or 1 for 0): violations are measured in it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub scale: Option<f64>,
+    /// A chance constraint: the quantity's percentile (0-100) over the problem's dispersions
+    /// instead of its nominal value (`>=` with a low percentile, `<=` with a high one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub percentile: Option<f64>,
+    /// Dispersed flights the percentile is taken over (default 200): the same samples, from
+    /// the seed, for every design (common random numbers).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
 }
 
 /// Constraint operators.
@@ -578,6 +615,83 @@ pub fn check_optimise(
     }
     out.extend(check_objective(&spec.objective));
     out.extend(check_settings(spec));
+    out.extend(check_chance(spec, typed));
+    out
+}
+
+/// The issues of the chance constraints and their verification.
+fn check_chance(spec: &OptimiseSpec, typed: &Problem) -> Vec<Issue> {
+    let mut out = Vec::new();
+    let mut any = false;
+    for (i, c) in spec.constraints.iter().enumerate() {
+        let at = format!("optimise.constraints.{i}");
+        if let Some(p) = c.percentile {
+            any = true;
+            if !(p.is_finite() && p > 0.0 && p < 100.0) {
+                out.push(issue(
+                    format!("{at}.percentile"),
+                    p.to_string(),
+                    "allowed: above 0, below 100",
+                ));
+            }
+            if c.op == Op::Equal {
+                out.push(issue(
+                    format!("{at}.op"),
+                    "\"=\"".into(),
+                    "allowed: \">=\" or \"<=\" for a percentile",
+                ));
+            }
+        }
+        if let Some(n) = c.samples {
+            if c.percentile.is_none() {
+                out.push(issue(
+                    format!("{at}.samples"),
+                    n.to_string(),
+                    "allowed: only with `percentile`",
+                ));
+            } else if !(10..=100_000).contains(&n) {
+                out.push(issue(
+                    format!("{at}.samples"),
+                    n.to_string(),
+                    "allowed: 10 to 100,000",
+                ));
+            }
+        }
+    }
+    if any && typed.dispersions.is_empty() {
+        out.push(issue(
+            "dispersions".into(),
+            "none".into(),
+            "allowed: the dispersions a percentile constraint is taken over",
+        ));
+    }
+    if let Some(ch) = &spec.chance {
+        if !(ch.probability > 0.0 && ch.probability < 1.0) {
+            out.push(issue(
+                "optimise.chance.probability".into(),
+                ch.probability.to_string(),
+                "allowed: above 0, below 1",
+            ));
+        }
+        if !(100..=10_000_000).contains(&ch.samples) {
+            out.push(issue(
+                "optimise.chance.samples".into(),
+                ch.samples.to_string(),
+                "allowed: 100 to 10,000,000",
+            ));
+        }
+        let requirements = typed
+            .montecarlo
+            .as_ref()
+            .map_or(0, |m| m.requirements.len());
+        if typed.dispersions.is_empty() || requirements == 0 {
+            out.push(issue(
+                "optimise.chance".into(),
+                "no dispersions or no montecarlo.requirements".into(),
+                "allowed: a problem with dispersions and the requirements whose probability is verified",
+            ));
+        }
+    }
     out
 }
 

@@ -208,6 +208,36 @@ pub struct Wind {
 }
 
 impl Wind {
+    /// A constant wind of `speed_m_s` from `from_deg`.
+    pub fn constant(speed_m_s: f64, from_deg: f64) -> Self {
+        Self::of(
+            Some(OneOrMany::One(speed_m_s)),
+            Some(OneOrMany::One(from_deg)),
+            None,
+        )
+    }
+
+    /// A profile of speeds and directions at altitudes.
+    pub fn table(altitude_m: Vec<f64>, speed_m_s: Vec<f64>, from_deg: Vec<f64>) -> Self {
+        Self::of(
+            Some(OneOrMany::Many(speed_m_s)),
+            Some(OneOrMany::Many(from_deg)),
+            Some(altitude_m),
+        )
+    }
+
+    fn of(speed: Option<OneOrMany>, from: Option<OneOrMany>, altitude: Option<Vec<f64>>) -> Self {
+        Wind {
+            speed_m_s: speed,
+            from_deg: from,
+            altitude_m: altitude,
+            file: None,
+            scale: 1.0,
+            notes: Vec::new(),
+            loaded: None,
+        }
+    }
+
     /// The profile this wind describes (a file's once loaded); `None` when it is incomplete
     /// (validation says why).
     pub fn profile(&self) -> Option<crate::wind::WindProfile> {

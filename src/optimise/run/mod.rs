@@ -602,6 +602,7 @@ fn finish(design: &DesignProblem, setup: &Setup, x: Vec<f64>, ending: Ending) ->
         constraints: constraint_records(design, spec, &check, &multipliers),
         kkt,
         verification,
+        chance: None,
         overrides: Vec::new(),
     };
     Outcome {

@@ -48,9 +48,35 @@ pub struct Optimum {
     pub kkt: Kkt,
     /// The re-flight.
     pub verification: Verification,
+    /// The independent Monte Carlo that verified a chance-constrained optimum.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub chance: Option<ChanceRecord>,
     /// The `--set` overrides the run was made with (none: the file as written).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<crate::flight::summary::Setting>,
+}
+
+/// The verification of a chance-constrained optimum by an independent Monte Carlo.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ChanceRecord {
+    /// Flights.
+    pub samples: usize,
+    /// Seed (not the optimisation's).
+    pub seed: u64,
+    /// The requirements (the problem's `montecarlo.requirements`), as text.
+    pub requirements: Vec<String>,
+    /// The share required.
+    pub required: f64,
+    /// Flights meeting every requirement.
+    pub successes: usize,
+    /// Their share.
+    pub probability: f64,
+    /// Its 95 % Wilson interval.
+    pub wilson_low_95: f64,
+    /// Upper end.
+    pub wilson_high_95: f64,
+    /// Whether the share meets the required one.
+    pub passed: bool,
 }
 
 /// The objective.

@@ -1,0 +1,132 @@
+//! Chance-constrained optimisation: a percentile over common random numbers, checked against an
+//! independent Monte Carlo of the same samples, and verified by one of other samples.
+
+mod common;
+use common::*;
+
+/// The Aerobee at the highest launch elevation whose 10th-percentile impact range (over 60
+/// dispersed flights) is at least 250 km, verified by 500 other flights requiring 80 %.
+fn problem(dir: &std::path::Path) -> std::path::PathBuf {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("problems/aerobee150a.json").expect("r"))
+            .expect("json");
+    v["montecarlo"] = serde_json::json!({
+        "seed": 3,
+        "requirements": [{"quantity": "impact_downrange_m", "op": ">=", "value": 250000.0}]
+    });
+    v["optimise"] = serde_json::json!({
+        "method": "sqp",
+        "variables": [{"path": "launch.elevation_deg", "lower": 75.0, "upper": 89.0, "initial": 80.0}],
+        "objective": {"maximise": "launch.elevation_deg"},
+        "constraints": [{"quantity": "impact_downrange_m", "op": ">=", "value": 250000.0,
+                         "percentile": 10.0, "samples": 60}],
+        "chance": {"probability": 0.8, "samples": 500, "seed": 77}
+    });
+    let f = dir.join("chance.json");
+    std::fs::write(&f, serde_json::to_string_pretty(&v).expect("s")).expect("w");
+    f
+}
+
+#[test]
+fn a_percentile_constraint_holds_at_the_optimum_as_an_independent_monte_carlo_measures_it() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = problem(dir.path());
+    let out = dir.path().join("o");
+    ascent_expecting(
+        &[
+            "optimise",
+            file.to_str().expect("p"),
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
+    );
+    let o = read_json(&out.join("optimum.json"));
+    assert_eq!(o["status"], "converged", "{}", o["reason"]);
+    let c = &o["constraints"][0];
+    let value = c["value"].as_f64().expect("value");
+    // Active: the elevation is pushed up until the 10th percentile reaches 250 km.
+    assert!((value - 250_000.0).abs() < 1.0, "{value}");
+    // The same 60 samples flown by `montecarlo` (its own code path) at the optimum give the
+    // same Harrell-Davis 10th percentile.
+    let mc = dir.path().join("mc");
+    ascent_expecting(
+        &[
+            "montecarlo",
+            out.join("problem_optimised.json").to_str().expect("p"),
+            "--samples",
+            "60",
+            "--out",
+            mc.to_str().expect("p"),
+        ],
+        0,
+    );
+    let (header, rows) = {
+        let text = std::fs::read_to_string(mc.join("samples.csv")).expect("csv");
+        let mut r = csv::Reader::from_reader(text.as_bytes());
+        let h: Vec<String> = r.headers().expect("h").iter().map(String::from).collect();
+        let rows: Vec<Vec<String>> = r
+            .records()
+            .map(|x| x.expect("row").iter().map(String::from).collect())
+            .collect();
+        (h, rows)
+    };
+    let k = header
+        .iter()
+        .position(|h| h == "impact_downrange_m")
+        .expect("column");
+    let mut q: Vec<f64> = rows.iter().map(|r| r[k].parse().expect("num")).collect();
+    q.sort_by(f64::total_cmp);
+    let hd = ascent::montecarlo::statistics::harrell_davis(&q, 10.0);
+    assert!((hd - value).abs() < 1e-6 * value, "{hd} against {value}");
+    // The verification: 500 other flights, and the share meeting the requirement reported.
+    let ch = &o["chance"];
+    assert_eq!(ch["samples"], 500);
+    let p = ch["probability"].as_f64().expect("p");
+    assert!(ch["wilson_low_95"].as_f64() < Some(p) && ch["wilson_high_95"].as_f64() > Some(p));
+    assert_eq!(ch["passed"], p >= 0.8);
+    assert_eq!(o["chance"]["passed"], true);
+}
+
+#[test]
+fn a_verification_that_falls_short_makes_the_optimum_unverified() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = problem(dir.path());
+    let out = dir.path().join("o");
+    ascent_expecting(
+        &[
+            "optimise",
+            file.to_str().expect("p"),
+            "--set",
+            "optimise.chance.probability=0.995",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        1,
+    );
+    let o = read_json(&out.join("optimum.json"));
+    assert_eq!(o["status"], "unverified");
+    assert_eq!(o["chance"]["passed"], false);
+    assert!(o["reason"]
+        .as_str()
+        .expect("r")
+        .contains("independent Monte Carlo"));
+}
+
+#[test]
+fn chance_constraints_without_dispersions_or_with_equality_are_refused() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = problem(dir.path());
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).expect("r")).expect("json");
+    v["optimise"]["constraints"][0]["op"] = serde_json::json!("=");
+    v["optimise"]["constraints"][0]["percentile"] = serde_json::json!(120.0);
+    std::fs::write(&file, serde_json::to_string(&v).expect("s")).expect("w");
+    let o = ascent_expecting(&["simulate", file.to_str().expect("p")], 2);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("optimise.constraints.0.percentile")
+            && err.contains("optimise.constraints.0.op"),
+        "{err}"
+    );
+}
