@@ -278,3 +278,26 @@ fn spent_stages_are_flown_to_the_ground_and_listed() {
     let kml = std::fs::read_to_string(out.join("ground_track.kml")).expect("kml");
     assert!(kml.contains("stage1 lands"));
 }
+
+#[test]
+fn an_orbital_monte_carlo_draws_the_probability_of_its_requirements() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("mc");
+    ascent_expecting(
+        &[
+            "montecarlo",
+            "problems/leo_cubesat.json",
+            "--samples",
+            "60",
+            "--out",
+            out.to_str().expect("p"),
+        ],
+        0,
+    );
+    let svg = std::fs::read_to_string(out.join("requirements.svg")).expect("requirements figure");
+    let s = read_json(&out.join("statistics.json"));
+    let p = 100.0 * s["meets_requirements"]["estimate"].as_f64().expect("p");
+    assert!(svg.contains(&format!("all requirements: {p:.1} %")), "{p}");
+    assert!(svg.contains("meet it"));
+    assert!(out.join("requirements.png").exists());
+}

@@ -345,6 +345,13 @@ fn write_outputs(
         )?;
         figures.push(("impacts.png", "Impact points and ellipses"));
     }
+    if let Some(fig) = requirements_figure(mc, samples, st) {
+        add_figure(&mut out, "requirements", &fig)?;
+        figures.push((
+            "requirements.png",
+            "The probability of meeting each requirement",
+        ));
+    }
     if let Some(fig) = distributions_figure(&mc.name, mc, samples) {
         add_figure(&mut out, "distributions", &fig)?;
         figures.push(("distributions.png", "Distributions"));
@@ -573,6 +580,116 @@ fn impacts_figure(name: &str, mc: &Plan, samples: &[Sample], st: &Statistics) ->
         panels,
         size: (1400, 520 * rows + 60),
     }
+}
+
+/// For each requirement, the share of flights reaching each value of its quantity (at least it,
+/// for `>=`; at most, for `<=`) with the requirement marked by its probability; the last panel
+/// the probability of meeting them all and of a lasting orbit.
+fn requirements_figure(mc: &Plan, samples: &[Sample], st: &Statistics) -> Option<plots::Figure> {
+    if mc.requirements.is_empty() || samples.is_empty() {
+        return None;
+    }
+    let n = samples.len() as f64;
+    let mut panels: Vec<plots::Panel> = mc
+        .requirements
+        .iter()
+        .filter_map(|r| {
+            let k = mc.outputs.iter().position(|o| *o == r.quantity)?;
+            let at_least = r.op == crate::problem::study::Op::AtLeast;
+            let mut v: Vec<f64> = samples
+                .iter()
+                .map(|s| s.outputs[k])
+                .filter(|x| x.is_finite())
+                .collect();
+            v.sort_by(f64::total_cmp);
+            let km = r.quantity.ends_with("_m");
+            let scale = if km { 1e-3 } else { 1.0 };
+            let m = v.len();
+            let points: Vec<(f64, f64)> = v
+                .iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    let share = if at_least {
+                        (m - i) as f64 / n
+                    } else {
+                        (i + 1) as f64 / n
+                    };
+                    (x * scale, 100.0 * share)
+                })
+                .collect();
+            let met = v
+                .iter()
+                .filter(|&&x| if at_least { x >= r.value } else { x <= r.value })
+                .count();
+            Some(plots::Panel {
+                title: format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)),
+                x_label: if km {
+                    format!("{} [km]", r.quantity.trim_end_matches("_m"))
+                } else {
+                    r.quantity.clone()
+                },
+                y_label: format!(
+                    "flights {} the value [%]",
+                    if at_least {
+                        "at or above"
+                    } else {
+                        "at or below"
+                    }
+                ),
+                series: vec![plots::Series {
+                    label: format!("{m} flights"),
+                    points,
+                    scatter: false,
+                    colour: 0,
+                }],
+                markers: vec![plots::Marker {
+                    at: (r.value * scale, 100.0 * met as f64 / n),
+                    label: format!("{:.1} % meet it", 100.0 * met as f64 / n),
+                }],
+                log_x: false,
+            })
+        })
+        .collect();
+    let mut bars = Vec::new();
+    let mut bar = |x: f64, p: &Probability, colour: usize, label: &str| {
+        bars.push(plots::Series {
+            label: format!(
+                "{label}: {:.1} % ({:.1}-{:.1} %)",
+                100.0 * p.estimate,
+                100.0 * p.wilson_low_95,
+                100.0 * p.wilson_high_95
+            ),
+            points: vec![
+                (x - 0.3, 0.0),
+                (x - 0.3, 100.0 * p.estimate),
+                (x + 0.3, 100.0 * p.estimate),
+                (x + 0.3, 0.0),
+            ],
+            scatter: false,
+            colour,
+        });
+    };
+    if let Some(p) = &st.meets {
+        bar(1.0, p, 1, "all requirements");
+    }
+    if let Some(p) = &st.in_orbit {
+        bar(2.0, p, 2, "a lasting orbit");
+    }
+    panels.push(plots::Panel {
+        title: "Probabilities (95 % Wilson intervals in the legend)".into(),
+        x_label: "1: every requirement, 2: a lasting orbit".into(),
+        y_label: "flights [%]".into(),
+        series: bars,
+        markers: Vec::new(),
+        log_x: false,
+    });
+    let rows = panels.len().div_ceil(2) as u32;
+    Some(plots::Figure {
+        title: format!("{}: the probability of the mission", mc.name),
+        columns: 2.min(panels.len()),
+        panels,
+        size: (1400, 420 * rows + 60),
+    })
 }
 
 /// Histograms of the outputs (the requirements' quantities first), up to six.

@@ -84,6 +84,30 @@ struct Chance {
     constraints: Vec<(usize, f64, usize)>,
 }
 
+/// Whether a quantity is an angle defined modulo 360 deg (orbital node, argument of perigee,
+/// anomaly, longitude, azimuth): constraints and fits on it compare across 0/360 without a kink.
+pub fn is_periodic(quantity: &str) -> bool {
+    [
+        "raan_deg",
+        "arg_perigee_deg",
+        "true_anomaly_deg",
+        "longitude_deg",
+        "azimuth_deg",
+    ]
+    .iter()
+    .any(|s| quantity.ends_with(s))
+}
+
+/// `q` re-expressed in the 360-deg branch nearest `reference` when `quantity` is periodic (so a
+/// constraint near 0/360 is smooth: the wrap moves to the far side of the circle), else `q`.
+pub fn near(quantity: &str, q: f64, reference: f64) -> f64 {
+    if is_periodic(quantity) {
+        reference + (q - reference + 180.0).rem_euclid(360.0) - 180.0
+    } else {
+        q
+    }
+}
+
 /// Does a summary quantity depend on the coast after insertion (the revolution of the in-orbit
 /// check, the coast's lowest altitude, the final state)?
 pub fn needs_coast(quantity: &str) -> bool {
@@ -336,7 +360,7 @@ impl DesignProblem {
             Goal::Fit(terms) => {
                 let mut sum = 0.0;
                 for (q, target, sigma) in terms {
-                    let r = (read(q)? - target) / sigma;
+                    let r = (near(q, read(q)?, *target) - target) / sigma;
                     sum += r * r;
                 }
                 (sum, sum)
@@ -345,7 +369,7 @@ impl DesignProblem {
         let mut values = Vec::with_capacity(self.constraints.len());
         let mut scaled = Vec::with_capacity(self.constraints.len());
         for (c, s) in self.constraints.iter().zip(&self.scales) {
-            let q = read(&c.quantity)?;
+            let q = near(&c.quantity, read(&c.quantity)?, c.value);
             values.push(q);
             scaled.push(match c.op {
                 Op::AtMost | Op::Equal => (q - c.value) / s,
@@ -485,7 +509,10 @@ impl DesignProblem {
                 let sv = serde_json::to_value(&s).ok()?;
                 ch.constraints
                     .iter()
-                    .map(|&(ci, _, _)| quantity(&sv, v, &self.constraints[ci].quantity))
+                    .map(|&(ci, _, _)| {
+                        let c = &self.constraints[ci];
+                        quantity(&sv, v, &c.quantity).map(|q| near(&c.quantity, q, c.value))
+                    })
                     .collect::<Option<Vec<f64>>>()
             })
             .ok()
