@@ -48,7 +48,13 @@ fn equations_of_motion(c: &mut Criterion) {
 fn flights(c: &mut Criterion) {
     let mut aerobee = load("aerobee150a.json");
     aerobee.integrator.rtol = 1e-8;
+    // The vehicle's own flight; the spent stages' falls are measured apart.
     let quiet = FlyOptions {
+        record: false,
+        drops: false,
+        ..Default::default()
+    };
+    let with_drops = FlyOptions {
         record: false,
         ..Default::default()
     };
@@ -56,6 +62,9 @@ fn flights(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(5));
     g.bench_function("aerobee 150A lift-off to impact, dopri5 rtol 1e-8", |b| {
         b.iter(|| flight::fly_with(black_box(&aerobee), &quiet).expect("flies"))
+    });
+    g.bench_function("aerobee 150A with the booster flown to the ground", |b| {
+        b.iter(|| flight::fly_with(black_box(&aerobee), &with_drops).expect("flies"))
     });
     let mut orbit = load("orbit_leo.json");
     orbit.integrator.rtol = 1e-10;

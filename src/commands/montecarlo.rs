@@ -589,67 +589,87 @@ fn requirements_figure(mc: &Plan, samples: &[Sample], st: &Statistics) -> Option
     if mc.requirements.is_empty() || samples.is_empty() {
         return None;
     }
-    let n = samples.len() as f64;
     let mut panels: Vec<plots::Panel> = mc
         .requirements
         .iter()
-        .filter_map(|r| {
-            let k = mc.outputs.iter().position(|o| *o == r.quantity)?;
-            let at_least = r.op == crate::problem::study::Op::AtLeast;
-            let mut v: Vec<f64> = samples
-                .iter()
-                .map(|s| s.outputs[k])
-                .filter(|x| x.is_finite())
-                .collect();
-            v.sort_by(f64::total_cmp);
-            let km = r.quantity.ends_with("_m");
-            let scale = if km { 1e-3 } else { 1.0 };
-            let m = v.len();
-            let points: Vec<(f64, f64)> = v
-                .iter()
-                .enumerate()
-                .map(|(i, &x)| {
-                    let share = if at_least {
-                        (m - i) as f64 / n
-                    } else {
-                        (i + 1) as f64 / n
-                    };
-                    (x * scale, 100.0 * share)
-                })
-                .collect();
-            let met = v
-                .iter()
-                .filter(|&&x| if at_least { x >= r.value } else { x <= r.value })
-                .count();
-            Some(plots::Panel {
-                title: format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)),
-                x_label: if km {
-                    format!("{} [km]", r.quantity.trim_end_matches("_m"))
-                } else {
-                    r.quantity.clone()
-                },
-                y_label: format!(
-                    "flights {} the value [%]",
-                    if at_least {
-                        "at or above"
-                    } else {
-                        "at or below"
-                    }
-                ),
-                series: vec![plots::Series {
-                    label: format!("{m} flights"),
-                    points,
-                    scatter: false,
-                    colour: 0,
-                }],
-                markers: vec![plots::Marker {
-                    at: (r.value * scale, 100.0 * met as f64 / n),
-                    label: format!("{:.1} % meet it", 100.0 * met as f64 / n),
-                }],
-                log_x: false,
-            })
+        .filter_map(|r| requirement_panel(mc, samples, r))
+        .collect();
+    panels.push(probability_panel(st));
+    let rows = panels.len().div_ceil(2) as u32;
+    Some(plots::Figure {
+        title: format!("{}: the probability of the mission", mc.name),
+        columns: 2.min(panels.len()),
+        panels,
+        size: (1400, 420 * rows + 60),
+    })
+}
+
+/// The share of flights reaching each value of requirement `r`'s quantity, the requirement
+/// marked by its probability.
+fn requirement_panel(
+    mc: &Plan,
+    samples: &[Sample],
+    r: &crate::problem::study::Constraint,
+) -> Option<plots::Panel> {
+    let n = samples.len() as f64;
+    let k = mc.outputs.iter().position(|o| *o == r.quantity)?;
+    let at_least = r.op == crate::problem::study::Op::AtLeast;
+    let mut v: Vec<f64> = samples
+        .iter()
+        .map(|s| s.outputs[k])
+        .filter(|x| x.is_finite())
+        .collect();
+    v.sort_by(f64::total_cmp);
+    let km = r.quantity.ends_with("_m");
+    let scale = if km { 1e-3 } else { 1.0 };
+    let m = v.len();
+    let points: Vec<(f64, f64)> = v
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| {
+            let share = if at_least {
+                (m - i) as f64 / n
+            } else {
+                (i + 1) as f64 / n
+            };
+            (x * scale, 100.0 * share)
         })
         .collect();
+    let met = v
+        .iter()
+        .filter(|&&x| if at_least { x >= r.value } else { x <= r.value })
+        .count();
+    Some(plots::Panel {
+        title: format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)),
+        x_label: if km {
+            format!("{} [km]", r.quantity.trim_end_matches("_m"))
+        } else {
+            r.quantity.clone()
+        },
+        y_label: format!(
+            "flights {} the value [%]",
+            if at_least {
+                "at or above"
+            } else {
+                "at or below"
+            }
+        ),
+        series: vec![plots::Series {
+            label: format!("{m} flights"),
+            points,
+            scatter: false,
+            colour: 0,
+        }],
+        markers: vec![plots::Marker {
+            at: (r.value * scale, 100.0 * met as f64 / n),
+            label: format!("{:.1} % meet it", 100.0 * met as f64 / n),
+        }],
+        log_x: false,
+    })
+}
+
+/// P(all requirements) and P(lasting orbit) as bars, with their Wilson intervals.
+fn probability_panel(st: &Statistics) -> plots::Panel {
     let mut bars = Vec::new();
     let mut bar = |x: f64, p: &Probability, colour: usize, label: &str| {
         bars.push(plots::Series {
@@ -675,21 +695,14 @@ fn requirements_figure(mc: &Plan, samples: &[Sample], st: &Statistics) -> Option
     if let Some(p) = &st.in_orbit {
         bar(2.0, p, 2, "a lasting orbit");
     }
-    panels.push(plots::Panel {
+    plots::Panel {
         title: "Probabilities (95 % Wilson intervals in the legend)".into(),
         x_label: "1: every requirement, 2: a lasting orbit".into(),
         y_label: "flights [%]".into(),
         series: bars,
         markers: Vec::new(),
         log_x: false,
-    });
-    let rows = panels.len().div_ceil(2) as u32;
-    Some(plots::Figure {
-        title: format!("{}: the probability of the mission", mc.name),
-        columns: 2.min(panels.len()),
-        panels,
-        size: (1400, 420 * rows + 60),
-    })
+    }
 }
 
 /// Histograms of the outputs (the requirements' quantities first), up to six.

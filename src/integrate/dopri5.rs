@@ -170,16 +170,6 @@ where
     F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
     O: StepObserver<N>,
 {
-    const SAFETY: f64 = 0.9;
-    const FAC_MIN: f64 = 0.2;
-    const FAC_MAX: f64 = 10.0;
-    const BETA: f64 = 0.04;
-    const EXPO: f64 = 0.2 - BETA * 0.75;
-    // After Hairer's initial-step estimate, which is conservative by design (on the Aerobee's
-    // launch its first step errs by 6e-12 of the tolerance), the first accepted step may grow by
-    // up to this factor rather than FAC_MAX.
-    const FIRST_FAC_MAX: f64 = 100.0;
-
     let mut t = t0;
     let mut y = y0;
     if t_end == t0 {
@@ -203,131 +193,206 @@ where
     } else {
         initial_step(f, t, &y, &k1, dir, settings, stats)
     };
-    let mut fac_old = 1e-4_f64;
-    let mut from_estimate = settings.step_s <= 0.0;
-    let mut last_rejected = false;
-    let mut n_steps = 0usize;
-    loop {
-        if n_steps >= settings.max_steps {
-            return Err(IntegrationError::MaxSteps { t_s: t });
-        }
-        n_steps += 1;
+    let mut control = StepControl::new(settings.step_s <= 0.0);
+    for _ in 0..settings.max_steps {
         let remaining = (t_end - t) * dir;
-        let mut last = false;
-        if h >= remaining {
+        let last = h >= remaining;
+        if last {
             h = remaining;
-            last = true;
         }
         if h < settings.min_step_s && !last {
             return Err(IntegrationError::StepSizeUnderflow { t_s: t, h_s: h });
         }
         let hd = h * dir;
-        let c = Tableau::C;
-        let y2 = y + k1 * (hd * Tableau::A21);
-        let k2 = f(t + c[1] * hd, &y2);
-        let y3 = y + (k1 * Tableau::A3[0] + k2 * Tableau::A3[1]) * hd;
-        let k3 = f(t + c[2] * hd, &y3);
-        let y4 = y + (k1 * Tableau::A4[0] + k2 * Tableau::A4[1] + k3 * Tableau::A4[2]) * hd;
-        let k4 = f(t + c[3] * hd, &y4);
-        let y5 = y
-            + (k1 * Tableau::A5[0]
-                + k2 * Tableau::A5[1]
-                + k3 * Tableau::A5[2]
-                + k4 * Tableau::A5[3])
-                * hd;
-        let k5 = f(t + c[4] * hd, &y5);
-        let y6 = y
-            + (k1 * Tableau::A6[0]
-                + k2 * Tableau::A6[1]
-                + k3 * Tableau::A6[2]
-                + k4 * Tableau::A6[3]
-                + k5 * Tableau::A6[4])
-                * hd;
-        let k6 = f(t + hd, &y6);
-        let b = Tableau::B;
-        let y_new = y + (k1 * b[0] + k3 * b[2] + k4 * b[3] + k5 * b[4] + k6 * b[5]) * hd;
         let t_new = if last { t_end } else { t + hd };
-        let k7 = f(t_new, &y_new);
-        stats.rhs_evaluations += 6;
-        let e = Tableau::E;
-        let err_vec = (k1 * e[0] + k3 * e[2] + k4 * e[3] + k5 * e[4] + k6 * e[5] + k7 * e[6]) * hd;
-        let finite = all_finite(&y_new) && all_finite(&k7);
+        let trial = try_step(f, t, &y, k1, hd, t_new, stats);
+        let finite = all_finite(&trial.y_new) && all_finite(&trial.k[6]);
         let err = if finite {
-            error_norm(&err_vec, &y, &y_new, settings)
+            error_norm(&trial.error(hd), &y, &trial.y_new, settings)
         } else {
             f64::INFINITY
         };
-        if err <= 1.0 {
-            // Accepted.
-            stats.steps += 1;
-            let d = Tableau::D;
-            let ydiff = y_new - y;
-            let bspl = k1 * hd - ydiff;
-            let dense = Dense5 {
-                t0: t,
-                t1: t_new,
-                h: hd,
-                r: [
-                    y,
-                    ydiff,
-                    bspl,
-                    ydiff - k7 * hd - bspl,
-                    (k1 * d[0] + k3 * d[2] + k4 * d[3] + k5 * d[4] + k6 * d[5] + k7 * d[6]) * hd,
-                ],
-            };
-            if let Some((idx, t_ev)) = first_crossing(events, g_before, &dense, &y_new) {
-                let y_ev = dense.eval(t_ev);
-                observer.on_step(&Truncated {
-                    inner: &dense,
-                    t_end: t_ev,
-                });
-                return Ok(Outcome {
-                    t: t_ev,
-                    y: y_ev,
-                    event: Some(idx),
-                    last_step_s: h,
-                });
-            }
-            observer.on_step(&dense);
-            t = t_new;
-            y = y_new;
-            k1 = k7;
-            if last {
-                return Ok(Outcome {
-                    t,
-                    y,
-                    event: None,
-                    last_step_s: h,
-                });
-            }
-            let fac11 = err.powf(EXPO);
-            let growth = if from_estimate {
-                FIRST_FAC_MAX
-            } else {
-                FAC_MAX
-            };
-            from_estimate = false;
-            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(1.0 / growth, 1.0 / FAC_MIN);
-            let mut h_new = h / fac;
-            if last_rejected {
-                h_new = h_new.min(h);
-            }
-            fac_old = err.max(1e-4);
-            h = h_new.min(settings.max_step_s);
-            last_rejected = false;
-        } else {
+        if err > 1.0 {
             stats.rejected_steps += 1;
             if !finite && h <= settings.min_step_s {
                 return Err(IntegrationError::NonFinite { t_s: t });
             }
-            let shrink = if finite {
-                (err.powf(EXPO) / SAFETY).min(1.0 / FAC_MIN)
-            } else {
-                10.0
-            };
-            h /= shrink;
-            last_rejected = true;
+            h = control.rejected(err, finite, h);
+            continue;
         }
+        stats.steps += 1;
+        let dense = trial.dense((t, t_new), hd, &y);
+        if let Some((idx, t_ev)) = first_crossing(events, g_before, &dense, &trial.y_new) {
+            let y_ev = dense.eval(t_ev);
+            observer.on_step(&Truncated {
+                inner: &dense,
+                t_end: t_ev,
+            });
+            return Ok(Outcome {
+                t: t_ev,
+                y: y_ev,
+                event: Some(idx),
+                last_step_s: h,
+            });
+        }
+        observer.on_step(&dense);
+        t = t_new;
+        y = trial.y_new;
+        k1 = trial.k[6];
+        if last {
+            return Ok(Outcome {
+                t,
+                y,
+                event: None,
+                last_step_s: h,
+            });
+        }
+        h = control.accepted(err, h).min(settings.max_step_s);
+    }
+    Err(IntegrationError::MaxSteps { t_s: t })
+}
+
+/// One Dormand-Prince trial step: its seven stages (the last the derivative at the new point,
+/// first-same-as-last) and the new state.
+struct Trial<const N: usize> {
+    k: [SVector<f64, N>; 7],
+    y_new: SVector<f64, N>,
+}
+
+impl<const N: usize> Trial<N> {
+    /// The embedded error estimate of a step of signed size `hd`.
+    #[inline]
+    fn error(&self, hd: f64) -> SVector<f64, N> {
+        let e = Tableau::E;
+        let k = &self.k;
+        (k[0] * e[0] + k[2] * e[2] + k[3] * e[3] + k[4] * e[4] + k[5] * e[5] + k[6] * e[6]) * hd
+    }
+
+    /// The continuous extension over the step `(t, t_new)` from `y`.
+    #[inline]
+    fn dense(&self, (t, t_new): (f64, f64), hd: f64, y: &SVector<f64, N>) -> Dense5<N> {
+        let d = Tableau::D;
+        let k = &self.k;
+        let ydiff = self.y_new - y;
+        let bspl = k[0] * hd - ydiff;
+        Dense5 {
+            t0: t,
+            t1: t_new,
+            h: hd,
+            r: [
+                *y,
+                ydiff,
+                bspl,
+                ydiff - k[6] * hd - bspl,
+                (k[0] * d[0] + k[2] * d[2] + k[3] * d[3] + k[4] * d[4] + k[5] * d[5] + k[6] * d[6])
+                    * hd,
+            ],
+        }
+    }
+}
+
+/// The stages of a step of signed size `hd` from (`t`, `y`), whose derivative is `k1`, to `t_new`.
+#[inline]
+fn try_step<const N: usize, F>(
+    f: &F,
+    t: f64,
+    y: &SVector<f64, N>,
+    k1: SVector<f64, N>,
+    hd: f64,
+    t_new: f64,
+    stats: &mut Stats,
+) -> Trial<N>
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+{
+    let y = *y;
+    let c = Tableau::C;
+    let y2 = y + k1 * (hd * Tableau::A21);
+    let k2 = f(t + c[1] * hd, &y2);
+    let y3 = y + (k1 * Tableau::A3[0] + k2 * Tableau::A3[1]) * hd;
+    let k3 = f(t + c[2] * hd, &y3);
+    let y4 = y + (k1 * Tableau::A4[0] + k2 * Tableau::A4[1] + k3 * Tableau::A4[2]) * hd;
+    let k4 = f(t + c[3] * hd, &y4);
+    let y5 = y
+        + (k1 * Tableau::A5[0] + k2 * Tableau::A5[1] + k3 * Tableau::A5[2] + k4 * Tableau::A5[3])
+            * hd;
+    let k5 = f(t + c[4] * hd, &y5);
+    let y6 = y
+        + (k1 * Tableau::A6[0]
+            + k2 * Tableau::A6[1]
+            + k3 * Tableau::A6[2]
+            + k4 * Tableau::A6[3]
+            + k5 * Tableau::A6[4])
+            * hd;
+    let k6 = f(t + hd, &y6);
+    let b = Tableau::B;
+    let y_new = y + (k1 * b[0] + k3 * b[2] + k4 * b[3] + k5 * b[4] + k6 * b[5]) * hd;
+    let k7 = f(t_new, &y_new);
+    stats.rhs_evaluations += 6;
+    Trial {
+        k: [k1, k2, k3, k4, k5, k6, k7],
+        y_new,
+    }
+}
+
+/// Hairer's step-size control with a PI (Lund) stabilisation.
+struct StepControl {
+    fac_old: f64,
+    /// The step came from the initial-step estimate (it may grow further).
+    from_estimate: bool,
+    last_rejected: bool,
+}
+
+impl StepControl {
+    const SAFETY: f64 = 0.9;
+    const FAC_MIN: f64 = 0.2;
+    const FAC_MAX: f64 = 10.0;
+    const BETA: f64 = 0.04;
+    const EXPO: f64 = 0.2 - Self::BETA * 0.75;
+    /// After Hairer's initial-step estimate, which is conservative by design (on the Aerobee's
+    /// launch its first step errs by 6e-12 of the tolerance), the first accepted step may grow
+    /// by up to this factor rather than FAC_MAX.
+    const FIRST_FAC_MAX: f64 = 100.0;
+
+    fn new(from_estimate: bool) -> Self {
+        StepControl {
+            fac_old: 1e-4,
+            from_estimate,
+            last_rejected: false,
+        }
+    }
+
+    /// The next step after an accepted step `h` of scaled error `err`.
+    #[inline]
+    fn accepted(&mut self, err: f64, h: f64) -> f64 {
+        let fac11 = err.powf(Self::EXPO);
+        let growth = if self.from_estimate {
+            Self::FIRST_FAC_MAX
+        } else {
+            Self::FAC_MAX
+        };
+        self.from_estimate = false;
+        let fac = (fac11 / self.fac_old.powf(Self::BETA) / Self::SAFETY)
+            .clamp(1.0 / growth, 1.0 / Self::FAC_MIN);
+        let mut h_new = h / fac;
+        if self.last_rejected {
+            h_new = h_new.min(h);
+        }
+        self.fac_old = err.max(1e-4);
+        self.last_rejected = false;
+        h_new
+    }
+
+    /// The retry after a rejected step `h` of scaled error `err` (infinite: not finite).
+    #[inline]
+    fn rejected(&mut self, err: f64, finite: bool, h: f64) -> f64 {
+        let shrink = if finite {
+            (err.powf(Self::EXPO) / Self::SAFETY).min(1.0 / Self::FAC_MIN)
+        } else {
+            10.0
+        };
+        self.last_rejected = true;
+        h / shrink
     }
 }
 

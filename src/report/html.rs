@@ -37,52 +37,54 @@ pub fn report(
 ) -> String {
     let mut out = String::new();
     head(&mut out, &s.name);
+    summary_table(&mut out, s);
+    out.push_str(extra);
+    events_table(&mut out, s);
+    figures_and_files(&mut out, figures, files);
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+/// The summary's table.
+fn summary_table(out: &mut String, s: &Summary) {
     out.push_str("<h2>Summary</h2>\n<table>\n");
-    row(&mut out, "status", s.status.clone());
+    row(out, "status", s.status.clone());
     if let Some(m) = &s.message {
-        row(&mut out, "message", m.clone());
+        row(out, "message", m.clone());
     }
+    row(out, "lift-off mass", format!("{:.2} kg", s.initial_mass_kg));
+    row(out, "payload", format!("{:.3} kg", s.payload_mass_kg));
     row(
-        &mut out,
-        "lift-off mass",
-        format!("{:.2} kg", s.initial_mass_kg),
-    );
-    row(&mut out, "payload", format!("{:.3} kg", s.payload_mass_kg));
-    row(
-        &mut out,
+        out,
         "apex of the ascent (first apogee of the flight)",
         opt(s.apogee_altitude_m, 1e3, 3, "km"),
     );
+    row(out, "time of the apex", opt(s.apogee_time_s, 1.0, 2, "s"));
     row(
-        &mut out,
-        "time of the apex",
-        opt(s.apogee_time_s, 1.0, 2, "s"),
-    );
-    row(
-        &mut out,
+        out,
         "downrange at the apex",
         opt(s.apogee_downrange_m, 1e3, 3, "km"),
     );
-    row(&mut out, "impact time", opt(s.impact_time_s, 1.0, 2, "s"));
+    row(out, "impact time", opt(s.impact_time_s, 1.0, 2, "s"));
     row(
-        &mut out,
+        out,
         "impact downrange",
         opt(s.impact_downrange_m, 1e3, 3, "km"),
     );
     row(
-        &mut out,
+        out,
         "max dynamic pressure (ascent)",
         opt(s.max_dynamic_pressure_pa, 1e3, 2, "kPa"),
     );
-    row(&mut out, "max Mach (ascent)", opt(s.max_mach, 1.0, 3, ""));
+    row(out, "max Mach (ascent)", opt(s.max_mach, 1.0, 3, ""));
     row(
-        &mut out,
+        out,
         "max axial load (ascent)",
         opt(s.max_axial_load_g, 1.0, 2, "g"),
     );
     if let Some(i) = &s.insertion {
         row(
-            &mut out,
+            out,
             "insertion orbit",
             format!(
                 "perigee {:.1} km, apogee {} km, inclination {:.3} deg ({})",
@@ -101,30 +103,29 @@ pub fn report(
     }
     if let Some(m) = s.coast_min_altitude_m {
         row(
-            &mut out,
+            out,
             "lowest altitude of the coast",
             format!("{:.3} km", m / 1e3),
         );
     }
     row(
-        &mut out,
+        out,
         "right-hand-side evaluations / steps",
         format!("{} / {}", s.rhs_evaluations, s.steps),
     );
-    row(&mut out, "problem SHA-256", s.problem_sha256.clone());
+    row(out, "problem SHA-256", s.problem_sha256.clone());
     if s.overrides.is_empty() {
-        row(&mut out, "overrides", "none: the file as written".into());
+        row(out, "overrides", "none: the file as written".into());
     }
     for o in &s.overrides {
-        row(
-            &mut out,
-            &format!("--set {}", o.path),
-            super::number(o.value),
-        );
+        row(out, &format!("--set {}", o.path), super::number(o.value));
     }
-    row(&mut out, "ascent version", s.ascent_version.clone());
+    row(out, "ascent version", s.ascent_version.clone());
     out.push_str("</table>\n");
-    out.push_str(extra);
+}
+
+/// The events' table.
+fn events_table(out: &mut String, s: &Summary) {
     out.push_str("<h2>Events</h2>\n<table>\n<tr><th>event</th><th>time [s]</th><th>altitude [km]</th><th>downrange [km]</th><th>speed [m/s]</th><th>flight-path angle [deg]</th><th>mass [kg]</th></tr>\n");
     for e in &s.events {
         out.push_str(&format!(
@@ -138,7 +139,12 @@ pub fn report(
             e.mass_kg
         ));
     }
-    out.push_str("</table>\n<h2>Figures</h2>\n");
+    out.push_str("</table>\n");
+}
+
+/// The figures (file, caption) and the linked files (file, what it holds).
+fn figures_and_files(out: &mut String, figures: &[(&str, &str)], files: &[(&str, &str)]) {
+    out.push_str("<h2>Figures</h2>\n");
     for (file, caption) in figures {
         out.push_str(&format!(
             "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
@@ -156,8 +162,6 @@ pub fn report(
         ));
     }
     out.push_str("</ul>\n");
-    out.push_str("</body>\n</html>\n");
-    out
 }
 
 /// A page of a client's own (a Monte Carlo's): its title, sections (from [`section`]), figures
@@ -171,24 +175,8 @@ pub fn page(
     let mut out = String::new();
     head(&mut out, title);
     out.push_str(sections);
-    for (file, caption) in figures {
-        out.push_str(&format!(
-            "<h2>{}</h2>\n<img src=\"{}\" alt=\"{}\">\n",
-            escape(caption),
-            escape(file),
-            escape(caption)
-        ));
-    }
-    out.push_str("<h2>Files</h2>\n<ul>\n");
-    for (file, what) in files {
-        out.push_str(&format!(
-            "<li><a href=\"{}\">{}</a>: {}</li>\n",
-            escape(file),
-            escape(file),
-            escape(what)
-        ));
-    }
-    out.push_str("</ul>\n</body>\n</html>\n");
+    figures_and_files(&mut out, figures, files);
+    out.push_str("</body>\n</html>\n");
     out
 }
 
