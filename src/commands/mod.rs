@@ -149,6 +149,50 @@ pub fn encode_error(e: &dyn std::fmt::Display) -> CommandError {
     CommandError::Run(format!("cannot encode outputs: {e}"))
 }
 
+/// Write a batch command's shard file atomically into `dir` (the whole run's identity, the
+/// plan its outputs are written from, and the shard's results) and say so; nothing when
+/// interrupted (a partial shard would pass for a whole one). `what` names the results
+/// (`samples`, `points`).
+pub fn write_shard<P: serde::Serialize, R: serde::Serialize>(
+    name: &str,
+    run: crate::batch::RunId,
+    shard: crate::batch::Shard,
+    plan: &P,
+    results: Vec<R>,
+    (what, wall): (&str, f64),
+    dir: &Path,
+) -> Result<(String, i32), CommandError> {
+    let n = results.len();
+    if interrupted() {
+        return Ok((
+            format!(
+                "{name}: shard {}/{} interrupted after {n} {what}; no shard file written (run it again)",
+                shard.index, shard.count
+            ),
+            EXIT_INTERRUPTED,
+        ));
+    }
+    let file = crate::batch::ShardFile {
+        run,
+        shard_index: shard.index,
+        plan,
+        results,
+    };
+    let bytes = crate::report::json_bytes(&file).map_err(|e| encode_error(&e))?;
+    let file_name = shard.file_name();
+    let path = crate::report::write_atomic(dir, &file_name, &bytes)
+        .map_err(|e| CommandError::Io(format!("{}: {e}", dir.join(&file_name).display())))?;
+    Ok((
+        format!(
+            "{name}: shard {}/{}: {n} {what} in {wall:.2} s, written to {}",
+            shard.index,
+            shard.count,
+            path.display()
+        ),
+        0,
+    ))
+}
+
 /// SHA-256 of a problem's canonical JSON (sorted keys, compact).
 pub fn problem_sha256(value: &serde_json::Value) -> String {
     let bytes = serde_json::to_vec(value).unwrap_or_default();

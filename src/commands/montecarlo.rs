@@ -5,11 +5,11 @@ use super::{
     commit, default_out_dir, encode_error, end_bar, interrupted, parse_sets, prepare_out,
     problem_sha256, progress_bar, thread_pool, CommandError, EXIT_INTERRUPTED, INTERRUPTED,
 };
-use crate::batch::{RunId, Shard, ShardFile};
+use crate::batch::{RunId, Shard};
 use crate::montecarlo::statistics::{self, Footprint, Probability};
 use crate::montecarlo::{MonteCarlo, Plan, Sample};
 use crate::problem::{self, Issue, ProblemError, Source};
-use crate::report::{html, json_bytes, number, plots, write_atomic, OutputSet};
+use crate::report::{html, json_bytes, number, plots, OutputSet};
 use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -97,7 +97,15 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
     let wall = started.elapsed().as_secs_f64();
     let sha = problem_sha256(&value);
     if let Some(shard) = shard {
-        return write_shard(mc, shard, samples, &sha, &dir, wall);
+        let run = RunId {
+            kind: "montecarlo".into(),
+            problem_sha256: sha,
+            ascent_version: env!("CARGO_PKG_VERSION").into(),
+            seed: mc.seed,
+            total: mc.samples,
+            shard_count: shard.count,
+        };
+        return super::write_shard(&mc.name, run, shard, mc, samples, ("samples", wall), &dir);
     }
     let stats = Statistics::of(mc, &samples);
     commit(write_outputs(mc, &samples, &stats, &sha)?, &dir)?;
@@ -111,57 +119,6 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
             &dir,
         ),
         code,
-    ))
-}
-
-/// Write a shard's file (nothing when interrupted: a partial shard would pass for a whole one).
-fn write_shard(
-    mc: &Plan,
-    shard: Shard,
-    samples: Vec<Sample>,
-    sha: &str,
-    dir: &Path,
-    wall: f64,
-) -> Result<(String, i32), CommandError> {
-    let name = shard.file_name();
-    if interrupted() {
-        return Ok((
-            format!(
-                "{}: shard {}/{} interrupted after {} samples; no shard file written (run it again)",
-                mc.name,
-                shard.index,
-                shard.count,
-                samples.len()
-            ),
-            EXIT_INTERRUPTED,
-        ));
-    }
-    let n = samples.len();
-    let file = ShardFile {
-        run: RunId {
-            kind: "montecarlo".into(),
-            problem_sha256: sha.into(),
-            ascent_version: env!("CARGO_PKG_VERSION").into(),
-            seed: mc.seed,
-            total: mc.samples,
-            shard_count: shard.count,
-        },
-        shard_index: shard.index,
-        plan: mc.clone(),
-        results: samples,
-    };
-    let bytes = json_bytes(&file).map_err(|e| encode_error(&e))?;
-    let path = write_atomic(dir, &name, &bytes)
-        .map_err(|e| CommandError::Io(format!("{}: {e}", dir.join(&name).display())))?;
-    Ok((
-        format!(
-            "{}: shard {}/{}: {n} samples in {wall:.2} s, written to {}",
-            mc.name,
-            shard.index,
-            shard.count,
-            path.display()
-        ),
-        0,
     ))
 }
 

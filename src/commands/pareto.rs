@@ -72,54 +72,6 @@ pub(super) fn write_sweep(
     commit(outputs, dir)
 }
 
-/// Write a shard's file of points (nothing when interrupted).
-fn write_shard(
-    plan: &SweepPlan,
-    shard: crate::batch::Shard,
-    points: Vec<(usize, Point)>,
-    sha: &str,
-    dir: &Path,
-    wall: f64,
-) -> Result<(String, i32), CommandError> {
-    if interrupted() {
-        return Ok((
-            format!(
-                "{}: shard {}/{} interrupted; no shard file written (run it again)",
-                plan.name, shard.index, shard.count
-            ),
-            EXIT_INTERRUPTED,
-        ));
-    }
-    let n = points.len();
-    let file = crate::batch::ShardFile {
-        run: crate::batch::RunId {
-            kind: "pareto".into(),
-            problem_sha256: sha.into(),
-            ascent_version: env!("CARGO_PKG_VERSION").into(),
-            seed: plan.spec.seed,
-            total: plan.sweep.count,
-            shard_count: shard.count,
-        },
-        shard_index: shard.index,
-        plan: plan.clone(),
-        results: points,
-    };
-    let bytes = crate::report::json_bytes(&file).map_err(|e| encode_error(&e))?;
-    let name = shard.file_name();
-    let path = crate::report::write_atomic(dir, &name, &bytes)
-        .map_err(|e| CommandError::Io(format!("{}: {e}", dir.join(&name).display())))?;
-    Ok((
-        format!(
-            "{}: shard {}/{}: {n} points in {wall:.1} s, written to {}",
-            plan.name,
-            shard.index,
-            shard.count,
-            path.display()
-        ),
-        0,
-    ))
-}
-
 /// The sweep of the command line (checked against the problem) or of the file.
 fn sweep_of(
     name: &str,
@@ -391,7 +343,15 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     let wall = started.elapsed().as_secs_f64();
     if let Some(shard) = shard {
         let sha = super::problem_sha256(&value);
-        return write_shard(&plan, shard, indexed, &sha, &dir, wall);
+        let run = crate::batch::RunId {
+            kind: "pareto".into(),
+            problem_sha256: sha,
+            ascent_version: env!("CARGO_PKG_VERSION").into(),
+            seed: plan.spec.seed,
+            total: plan.sweep.count,
+            shard_count: shard.count,
+        };
+        return super::write_shard(&name, run, shard, &plan, indexed, ("points", wall), &dir);
     }
     let mut points: Vec<Point> = indexed.into_iter().map(|(_, p)| p).collect();
     if plan.independent {
