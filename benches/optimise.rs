@@ -111,6 +111,16 @@ fn leo_cubesat(c: &mut Criterion) {
     );
 }
 
+fn delta3(c: &mut Criterion) {
+    whole_run(
+        c,
+        "problems/delta3.json",
+        "Betts' Delta III from the committed file (sqp), 2 threads",
+        10,
+        15,
+    );
+}
+
 fn pareto_sweep(c: &mut Criterion) {
     use ascent::pareto::{self, SweepSpec};
     let (v, spec) = load("problems/leo_cubesat.json");
@@ -174,6 +184,7 @@ criterion_group!(
     evaluation_overhead,
     reconstruction,
     leo_cubesat,
+    delta3,
     pareto_sweep
 );
 criterion_main!(benches);

@@ -22,7 +22,7 @@ pub const ROTATION_RATE_RAD_S: f64 = 7.292_115e-5;
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.806_65;
 
 /// How the surface under the vehicle is shaped when altitude is measured.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum EarthShape {
     /// The exact WGS84 ellipsoid: R(delta) = a b / sqrt(b^2 cos^2 delta + a^2 sin^2 delta).
@@ -32,6 +32,9 @@ pub enum EarthShape {
     SeedApproximation,
     /// A sphere of the equatorial radius.
     Sphere,
+    /// A sphere of this radius, m (a benchmark planet, `environment.planet`; not in files).
+    #[serde(skip)]
+    SphereOf(f64),
 }
 
 impl EarthShape {
@@ -51,6 +54,7 @@ impl EarthShape {
                 EQUATORIAL_RADIUS_M * (1.0 - FLATTENING * s * s)
             }
             EarthShape::Sphere => EQUATORIAL_RADIUS_M,
+            EarthShape::SphereOf(r) => r,
         }
     }
 
@@ -69,6 +73,7 @@ impl EarthShape {
                 EQUATORIAL_RADIUS_M * (1.0 - FLATTENING * sin_delta * sin_delta)
             }
             EarthShape::Sphere => EQUATORIAL_RADIUS_M,
+            EarthShape::SphereOf(r) => r,
         }
     }
 
@@ -85,7 +90,7 @@ impl EarthShape {
             EarthShape::SeedApproximation => {
                 -EQUATORIAL_RADIUS_M * FLATTENING * (2.0 * delta_rad).sin()
             }
-            EarthShape::Sphere => 0.0,
+            EarthShape::Sphere | EarthShape::SphereOf(_) => 0.0,
         }
     }
 

@@ -3,7 +3,7 @@
 
 use crate::aero::CdCurve;
 use crate::earth::STANDARD_GRAVITY_M_S2;
-use crate::problem::{self, AttitudeFrame, Rating, ThrustMode, Trigger};
+use crate::problem::{self, AttitudeFrame, Rating, TangentFrame, ThrustMode, Trigger};
 use crate::propulsion::{table_to_vacuum, Engine, ThrustCurve, SEA_LEVEL_PRESSURE_PA};
 
 /// How a held inertial attitude is taken, radians.
@@ -62,6 +62,65 @@ pub enum Pointing {
     },
     /// The body axis of the stack at separation, held in inertial space.
     Inherit,
+    /// Along the velocity (a vertical rise, off a vertical launcher) until `kick_time_s` after
+    /// the stage's start. A rise that starts within 1 deg of the vertical (a vertical launcher,
+    /// whose plumb line leans up to 0.19 deg from the geocentric radius) is flown with the
+    /// direction of flight held
+    /// (the spherical state's heading is singular at the vertical): the vehicle's attitude control trims
+    /// out the Coriolis and centrifugal drift, a sideways acceleration under 0.05 m/s^2, with a
+    /// tilt of its thrust below 0.2 deg whose cosine loss (under 1e-5) is not booked; through
+    /// the pitch-over the heading is held the same way (yaw control keeps the pitch plane). Then the axis tips from the vertical at `rate_rad_s` to `kick_rad`,
+    /// in the vertical plane of the velocity's heading then; it holds that pitch and heading in
+    /// the local horizon until the air-relative flight-path angle falls to it, and from there
+    /// follows the air-relative velocity (the zero-lift gravity turn).
+    GravityTurn {
+        /// When the pitch-over starts, s after the stage's start.
+        kick_time_s: f64,
+        /// How far the axis tips from the vertical, rad.
+        kick_rad: f64,
+        /// How fast, rad/s.
+        rate_rad_s: f64,
+    },
+    /// Pitch and heading in the local horizon against time after the stage's start: linear
+    /// between the points, held beyond the ends.
+    PitchTable {
+        /// Times, s, strictly increasing.
+        time_s: Vec<f64>,
+        /// Pitch at each, rad.
+        pitch_rad: Vec<f64>,
+        /// Heading at each, rad.
+        heading_rad: Vec<f64>,
+    },
+    /// pitch = atan2(a + b t, c + d t), t after the stage's start, at a fixed heading, in the
+    /// local horizon or in the local horizon of the stage's start frozen in inertial space (the
+    /// linear-tangent law has c = 1, d = 0).
+    Tangent {
+        /// a.
+        a: f64,
+        /// b, 1/s.
+        b_per_s: f64,
+        /// c.
+        c: f64,
+        /// d, 1/s.
+        d_per_s: f64,
+        /// Heading from north in the law's horizon, rad (with `from_velocity`, added to the
+        /// velocity's heading where the law starts).
+        heading_rad: f64,
+        /// Whether the heading is relative to the velocity's at the start.
+        from_velocity: bool,
+        /// Its horizon.
+        frame: TangentFrame,
+    },
+}
+
+impl Stage {
+    /// The pointing of law `law` (0: the stage's own, k: its k-th steering phase).
+    pub fn law(&self, law: usize) -> &Pointing {
+        match law.checked_sub(1).and_then(|k| self.phases.get(k)) {
+            Some((_, p)) => p,
+            None => &self.pointing,
+        }
+    }
 }
 
 impl Pointing {
@@ -123,6 +182,8 @@ pub struct Stage {
     pub aero: Aero,
     /// Thrust pointing while it is the lowest stage.
     pub pointing: Pointing,
+    /// Later laws, each from its trigger on.
+    pub phases: Vec<(Trigger, Pointing)>,
 }
 
 /// An engine and the trigger that lights it.
@@ -134,6 +195,8 @@ pub struct MountedEngine {
     pub stage: usize,
     /// When it ignites.
     pub ignition: Trigger,
+    /// When it is commanded off before depletion (`None`: it burns out).
+    pub cutoff: Option<Trigger>,
 }
 
 /// A mass dropped at an event without staging.
@@ -197,6 +260,7 @@ impl Vehicle {
                     engine: build_engine(e).map_err(|m| (format!("{sp}.engines.{ei}"), m))?,
                     stage: si,
                     ignition: e.ignition.clone(),
+                    cutoff: e.cutoff.clone(),
                 });
             }
             stages.push(Stage {
@@ -213,6 +277,11 @@ impl Vehicle {
                     area_m2: s.reference_area_m2.unwrap_or(spec.reference_area_m2),
                 },
                 pointing: pointing(&s.thrust_direction),
+                phases: s
+                    .steering_phases
+                    .iter()
+                    .map(|p| (p.at.clone(), pointing(&p.thrust_direction)))
+                    .collect(),
             });
         }
         let payload_table = match &spec.payload_cd_table {
@@ -277,6 +346,23 @@ impl Vehicle {
     }
 }
 
+/// The table `ys` against `xs` (strictly increasing) at `x`: linear between the points, held
+/// beyond the ends.
+pub fn table_at(xs: &[f64], ys: &[f64], x: f64) -> f64 {
+    let (Some(&first), Some(&last)) = (xs.first(), xs.last()) else {
+        return 0.0;
+    };
+    if x <= first {
+        return ys[0];
+    }
+    if x >= last {
+        return ys[ys.len() - 1];
+    }
+    let i = xs.partition_point(|&p| p <= x).clamp(1, xs.len() - 1);
+    let w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+    ys[i - 1] + w * (ys[i] - ys[i - 1])
+}
+
 fn pointing(td: &problem::ThrustDirection) -> Pointing {
     let (pitch_rad, heading_rad) = (td.pitch_deg.to_radians(), td.heading_deg.to_radians());
     let (epsilon_rad, mu_rad) = (td.epsilon_deg.to_radians(), td.mu_deg.to_radians());
@@ -291,6 +377,41 @@ fn pointing(td: &problem::ThrustDirection) -> Pointing {
             mu_rad,
         },
         ThrustMode::Inherit => Pointing::Inherit,
+        ThrustMode::GravityTurn => Pointing::GravityTurn {
+            kick_time_s: td.kick_time_s,
+            kick_rad: td.kick_deg.to_radians(),
+            rate_rad_s: td.kick_rate_deg_s.to_radians(),
+        },
+        ThrustMode::PitchTable => match &td.table {
+            Some(t) => Pointing::PitchTable {
+                time_s: t.time_s.clone(),
+                pitch_rad: t.pitch_deg.iter().map(|p| p.to_radians()).collect(),
+                heading_rad: match &t.heading_deg {
+                    Some(h) => h.expand(t.time_s.len()),
+                    None => vec![td.heading_deg; t.time_s.len()],
+                }
+                .iter()
+                .map(|h| h.to_radians())
+                .collect(),
+            },
+            // Validation refuses a pitch_table mode without a table.
+            None => Pointing::Local {
+                pitch_rad,
+                heading_rad,
+            },
+        },
+        ThrustMode::LinearTangent | ThrustMode::BilinearTangent => {
+            let bilinear = td.mode == ThrustMode::BilinearTangent;
+            Pointing::Tangent {
+                a: td.tangent_a,
+                b_per_s: td.tangent_b_per_s,
+                c: if bilinear { td.tangent_c } else { 1.0 },
+                d_per_s: if bilinear { td.tangent_d_per_s } else { 0.0 },
+                heading_rad,
+                from_velocity: td.tangent_heading == problem::TangentHeading::Velocity,
+                frame: td.tangent_frame,
+            }
+        }
         ThrustMode::Inertial => Pointing::Inertial {
             attitude: match td.frame {
                 AttitudeFrame::Local => Attitude::Local {

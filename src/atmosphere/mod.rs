@@ -13,9 +13,11 @@
 //! 0 km the first layer is extended. Above 2000 km the air is a vacuum: pressure and density are zero,
 //! temperature and speed of sound are held at their 2000 km values (so a Mach number stays finite).
 
+mod exponential;
 mod tewari;
 mod us76;
 
+pub use exponential::Exponential;
 pub use tewari::TewariAtmosphere;
 pub use us76::Us76Hybrid;
 
@@ -100,6 +102,8 @@ pub enum AtmosphereKind {
     Tewari,
     /// No air.
     Vacuum,
+    /// rho0 exp(-h / H), isothermal (`environment.exponential_atmosphere`): a benchmark's air.
+    Exponential,
 }
 
 /// A ready-to-evaluate atmosphere (an enum rather than a trait object: it sits in the hot loop).
@@ -111,6 +115,8 @@ pub enum AtmosphereModel {
     Tewari(TewariAtmosphere),
     /// No air (speed of sound 0: Mach numbers are reported as 0).
     Vacuum,
+    /// See [`Exponential`].
+    Exponential(Exponential),
 }
 
 /// Below this altitude the corners of a model's temperature profile are events of the flight (a
@@ -128,7 +134,7 @@ impl AtmosphereModel {
         let bases: Vec<f64> = match self {
             AtmosphereModel::Us76Hybrid(_) => us76::kink_altitudes_m(),
             AtmosphereModel::Tewari(_) => tewari::TABLE.iter().map(|l| l.base_m).collect(),
-            AtmosphereModel::Vacuum => Vec::new(),
+            AtmosphereModel::Vacuum | AtmosphereModel::Exponential(_) => Vec::new(),
         };
         if bases.is_empty() {
             return bases;
@@ -141,12 +147,19 @@ impl AtmosphereModel {
         kinks
     }
 
-    /// Build the model a problem names.
-    pub fn new(kind: AtmosphereKind) -> Self {
+    /// Build the model a problem names (`exponential` takes its constants from
+    /// `exponential`; without them, sea-level density and a 7,200 m scale height).
+    pub fn new(kind: AtmosphereKind, exponential: Option<Exponential>) -> Self {
         match kind {
             AtmosphereKind::Us76Hybrid => AtmosphereModel::Us76Hybrid(Us76Hybrid::new()),
             AtmosphereKind::Tewari => AtmosphereModel::Tewari(TewariAtmosphere::new()),
             AtmosphereKind::Vacuum => AtmosphereModel::Vacuum,
+            AtmosphereKind::Exponential => {
+                AtmosphereModel::Exponential(exponential.unwrap_or(Exponential {
+                    density_kg_m3: 1.225,
+                    scale_height_m: 7200.0,
+                }))
+            }
         }
     }
 }
@@ -157,7 +170,7 @@ impl Atmosphere for AtmosphereModel {
         match self {
             AtmosphereModel::Us76Hybrid(a) => a.layer(altitude_m),
             AtmosphereModel::Tewari(a) => a.layer(altitude_m),
-            AtmosphereModel::Vacuum => 0,
+            AtmosphereModel::Vacuum | AtmosphereModel::Exponential(_) => 0,
         }
     }
 
@@ -166,6 +179,7 @@ impl Atmosphere for AtmosphereModel {
         match self {
             AtmosphereModel::Us76Hybrid(a) => a.air(altitude_m, layer),
             AtmosphereModel::Tewari(a) => a.air(altitude_m, layer),
+            AtmosphereModel::Exponential(a) => a.air(altitude_m, layer),
             AtmosphereModel::Vacuum => Air {
                 pressure_pa: 0.0,
                 density_kg_m3: 0.0,
@@ -179,7 +193,7 @@ impl Atmosphere for AtmosphereModel {
         match self {
             AtmosphereModel::Us76Hybrid(a) => a.at_layer(altitude_m, layer),
             AtmosphereModel::Tewari(a) => a.at_layer(altitude_m, layer),
-            AtmosphereModel::Vacuum => self.at(altitude_m),
+            AtmosphereModel::Vacuum | AtmosphereModel::Exponential(_) => self.at(altitude_m),
         }
     }
 
@@ -188,6 +202,7 @@ impl Atmosphere for AtmosphereModel {
         match self {
             AtmosphereModel::Us76Hybrid(a) => a.at(altitude_m),
             AtmosphereModel::Tewari(a) => a.at(altitude_m),
+            AtmosphereModel::Exponential(a) => a.at(altitude_m),
             AtmosphereModel::Vacuum => AtmosphereState {
                 temperature_k: 0.0,
                 pressure_pa: 0.0,

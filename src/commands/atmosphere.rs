@@ -31,7 +31,7 @@ pub fn atmosphere(
             "{n} rows requested; allowed: at most 10,000,000 (raise --step-km)"
         )));
     }
-    let model = AtmosphereModel::new(kind);
+    let model = AtmosphereModel::new(kind, None);
     let mut out = String::from(
         "altitude_m,temperature_k,pressure_pa,density_kg_m3,speed_of_sound_m_s,viscosity_pa_s\n",
     );

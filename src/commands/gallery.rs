@@ -34,7 +34,8 @@ fn checkout(root: Option<&Path>) -> Result<PathBuf, CommandError> {
 }
 
 /// Regenerate `results/` of the checkout: the Aerobee reconstruction, the leo_cubesat optimum
-/// and its Pareto sweep of payload against launch elevation, the Monte Carlos of the Aerobee and
+/// and its Pareto sweep of payload against launch elevation, Betts' Delta III optimum, the guided
+/// launcher's sweep of payload against pitch-over time, the Monte Carlos of the Aerobee and
 /// of the leo_cubesat optimum, the Aerobee's wind weighting through the example sounding, the SS-520-5 flight, the SS-520-4
 /// and two-stage SS-520 checks and the reference orbit. The exit code is the worst of the runs'.
 pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
@@ -43,7 +44,7 @@ pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
     let out = |name: &str, command: &str| root.join("results").join(name).join(command);
     let mut lines = Vec::new();
     let mut code = 0;
-    for name in ["aerobee150a", "leo_cubesat"] {
+    for name in ["aerobee150a", "leo_cubesat", "delta3"] {
         let args = OptimiseArgs {
             out: Some(out(name, "optimise")),
             ..Default::default()
@@ -57,6 +58,14 @@ pub fn gallery(root: Option<&Path>) -> Result<(String, i32), CommandError> {
         ..Default::default()
     };
     let (text, c) = pareto(&problem("leo_cubesat"), &args)?;
+    lines.push(text);
+    code = code.max(c);
+    // The guided launcher's payload against its pitch-over time.
+    let args = ParetoArgs {
+        out: Some(out("leo_guided", "pareto")),
+        ..Default::default()
+    };
+    let (text, c) = pareto(&problem("leo_guided"), &args)?;
     lines.push(text);
     code = code.max(c);
     // The Monte Carlos: the Aerobee as written, and the leo_cubesat optimum just found.

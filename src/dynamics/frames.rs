@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 
 /// The local-horizon unit vectors at geocentric latitude `delta` and longitude `lambda` (measured in
 /// whichever frame the result is wanted: ECEF longitude for ECEF axes, inertial for inertial).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalHorizon {
     /// East.
     pub east: Vector3<f64>,

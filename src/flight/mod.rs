@@ -190,10 +190,14 @@ fn fly_from(
         lowest: 0,
         ignited_at: Vec::new(),
         on_rail: false,
+        rising: false,
         axis: None,
         aero: model.vehicle.payload_aero,
         air_layer: None,
         cd_piece: None,
+        stage_start_s: start.0,
+        steer: model::Steer::Free,
+        law: 0,
     };
     fly_configured(model, problem, options, cfg, start).0
 }

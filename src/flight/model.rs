@@ -2,12 +2,12 @@
 //! configuration of a flight phase, and the right-hand side of the equations of motion under it.
 
 use crate::aero::dynamic_pressure_pa;
-use crate::atmosphere::{Atmosphere, AtmosphereModel, AtmosphereState};
+use crate::atmosphere::{Atmosphere, AtmosphereModel, AtmosphereState, Exponential};
 use crate::dynamics::cartesian::{self, CartesianState};
 use crate::dynamics::frames::{self, LocalHorizon, PlanetFixed};
 use crate::dynamics::spherical::{self, SphericalState, WindAxisForce};
 use crate::earth::{self, EarthShape, ROTATION_RATE_RAD_S, STANDARD_GRAVITY_M_S2};
-use crate::gravity::{Gravity, MU_EARTH_M3_S2};
+use crate::gravity::Gravity;
 use crate::orbit;
 use crate::problem::{self, Problem};
 use crate::vehicle::{Aero, Attitude, Pointing, Vehicle};
@@ -50,6 +50,9 @@ pub struct Frames {
     pub theta0_rad: f64,
     /// J2000 to mean-of-date precession matrix.
     pub precession: Matrix3<f64>,
+    /// A benchmark planet's frame (`environment.planet`): J2000 and of-date axes are both the
+    /// planet's inertial axes.
+    pub planet: bool,
 }
 
 /// Everything fixed over a flight.
@@ -79,6 +82,9 @@ pub struct Config {
     pub ignited_at: Vec<Option<f64>>,
     /// On the launch rail: direction held.
     pub on_rail: bool,
+    /// A gravity turn's vertical rise before its pitch-over: the direction of flight is held
+    /// vertical, as on a rail, by the vehicle's attitude control (see [`Pointing::GravityTurn`]).
+    pub rising: bool,
     /// The body axis held in inertial space by an `inertial` or `inherit` lowest stage (unit
     /// vector, inertial axes).
     pub axis: Option<Vector3<f64>>,
@@ -90,6 +96,45 @@ pub struct Config {
     /// The Cd table (index) and the stretch of it the phase is evaluated with (`CdCurve::at_in`);
     /// `None`: each Mach number in its own interval.
     pub cd_piece: Option<(usize, crate::aero::CdStretch)>,
+    /// When the lowest stage became the lowest (the flight's start for the first), s: the
+    /// origin of its steering law's time.
+    pub stage_start_s: f64,
+    /// Where the lowest stage's steering law is.
+    pub steer: Steer,
+    /// Which of the lowest stage's laws steers (0: its own, k: its k-th steering phase).
+    pub law: usize,
+}
+
+/// The state of a steering law that has one.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Steer {
+    /// Nothing held (a gravity turn's vertical rise, or a law without state).
+    #[default]
+    Free,
+    /// A gravity turn's pitch-over under way, from `t0_s`, toward `heading_rad`.
+    Pitching {
+        /// When it started, s.
+        t0_s: f64,
+        /// Its heading, rad.
+        heading_rad: f64,
+    },
+    /// A gravity turn's kicked attitude held in the local horizon until the velocity falls to it.
+    Holding {
+        /// Pitch, rad.
+        pitch_rad: f64,
+        /// Heading, rad.
+        heading_rad: f64,
+    },
+    /// The gravity turn proper: along the air-relative velocity.
+    Turning,
+    /// A tangent law's heading and, in its inertial frame, its horizon frozen in inertial
+    /// space where it started (inertial axes).
+    Tangent {
+        /// The frozen horizon (`None`: the local horizon, moving).
+        horizon: Option<LocalHorizon>,
+        /// Heading from north in that horizon, rad.
+        heading_rad: f64,
+    },
 }
 
 /// What the forces are at one instant (for outputs and constraints).
@@ -150,6 +195,111 @@ impl Frames {
             epoch_utc,
             theta0_rad: frames::gmst_rad(epoch_jd),
             precession: frames::precession_j2000_to_mod(epoch_jd),
+            planet: false,
+        }
+    }
+
+    /// A benchmark planet's frames: the inertial x axis through longitude 0 at the epoch, no
+    /// precession or nutation.
+    pub fn planet(epoch_jd: f64, epoch_utc: chrono::DateTime<chrono::Utc>) -> Self {
+        Frames {
+            epoch_jd,
+            epoch_utc,
+            theta0_rad: 0.0,
+            precession: Matrix3::identity(),
+            planet: true,
+        }
+    }
+}
+
+impl Environment {
+    /// The environment a problem names (the benchmark planet's constants when it names one).
+    fn of(env: &problem::Environment) -> Self {
+        let exponential = env.exponential_atmosphere.as_ref().map(|e| Exponential {
+            density_kg_m3: e.density_kg_m3,
+            scale_height_m: e.scale_height_m,
+        });
+        let atmosphere = AtmosphereModel::new(env.atmosphere, exponential);
+        let mut gravity = Gravity::new(env.gravity, env.gravity_constants);
+        let (mut shape, mut omega) = (env.earth_shape, ROTATION_RATE_RAD_S);
+        if let Some(planet) = &env.planet {
+            gravity.mu_m3_s2 = planet.mu_m3_s2;
+            gravity.radius_m = planet.radius_m;
+            shape = EarthShape::SphereOf(planet.radius_m);
+            omega = planet.rotation_rad_s;
+        }
+        Environment {
+            gravity,
+            kinks_m: atmosphere.kinks_m(),
+            atmosphere,
+            shape,
+            omega_rad_s: if env.earth_rotation { omega } else { 0.0 },
+            wind: match env.atmosphere {
+                crate::atmosphere::AtmosphereKind::Vacuum => None,
+                _ => env.wind.as_ref().and_then(problem::Wind::profile),
+            },
+        }
+    }
+}
+
+/// Where and how a flight starts.
+struct Start {
+    frames: Frames,
+    state: PlanetFixed,
+    on_rail: bool,
+    rail_length_m: f64,
+    launch_horizon: Option<LocalHorizon>,
+}
+
+impl Start {
+    fn of(p: &Problem, environment: &Environment) -> Result<Self, ModelError> {
+        let planet = p.environment.planet.is_some();
+        let frames_at = |path: &str, text: &str| {
+            parse_epoch(path, text).map(|(jd, utc)| {
+                if planet {
+                    Frames::planet(jd, utc)
+                } else {
+                    Frames::at(jd, utc)
+                }
+            })
+        };
+        match (&p.launch, &p.initial_state) {
+            (Some(l), _) => {
+                let frames = frames_at("launch.epoch_utc", &l.epoch_utc)?;
+                let (pf, rail, horizon) = launch_state(l, environment.shape, planet);
+                let geocentric =
+                    LocalHorizon::new(pf.latitude_rad, pf.longitude_rad + frames.theta0_rad);
+                Ok(Start {
+                    frames,
+                    state: pf,
+                    on_rail: true,
+                    rail_length_m: rail,
+                    launch_horizon: Some(LocalHorizon {
+                        east: geocentric.from_local(&horizon.east),
+                        north: geocentric.from_local(&horizon.north),
+                        up: geocentric.from_local(&horizon.up),
+                    }),
+                })
+            }
+            (None, Some(s)) => {
+                let frames = frames_at("initial_state.epoch_utc", &s.epoch_utc)?;
+                let pf =
+                    initial_planet_fixed(s, &frames, environment).ok_or_else(|| ModelError {
+                        path: "initial_state".into(),
+                        message: "needs exactly one of `orbit` and `planet_fixed`".into(),
+                    })?;
+                Ok(Start {
+                    frames,
+                    state: pf,
+                    on_rail: false,
+                    rail_length_m: 0.0,
+                    launch_horizon: None,
+                })
+            }
+            (None, None) => Err(ModelError {
+                path: "launch".into(),
+                message: "needs `launch` or `initial_state`".into(),
+            }),
         }
     }
 }
@@ -157,59 +307,18 @@ impl Frames {
 impl Model {
     /// The model of a (validated) problem, its first configuration and its initial state.
     pub fn new(p: &Problem) -> Result<(Model, Config, SphericalState), ModelError> {
-        let env = &p.environment;
-        let atmosphere = AtmosphereModel::new(env.atmosphere);
-        let environment = Environment {
-            gravity: Gravity::new(env.gravity, env.gravity_constants),
-            kinks_m: atmosphere.kinks_m(),
-            atmosphere,
-            shape: env.earth_shape,
-            omega_rad_s: if env.earth_rotation {
-                ROTATION_RATE_RAD_S
-            } else {
-                0.0
-            },
-            wind: match env.atmosphere {
-                crate::atmosphere::AtmosphereKind::Vacuum => None,
-                _ => env.wind.as_ref().and_then(problem::Wind::profile),
-            },
-        };
+        let environment = Environment::of(&p.environment);
         let vehicle =
             Vehicle::new(&p.vehicle).map_err(|(path, message)| ModelError { path, message })?;
         let mass = vehicle.initial_mass_kg();
         let n_engines = vehicle.engines.len();
-        let mut launch_horizon = None;
-        let ((epoch_jd, epoch_utc), state, on_rail, rail) = match (&p.launch, &p.initial_state) {
-            (Some(l), _) => {
-                let jd = parse_epoch("launch.epoch_utc", &l.epoch_utc)?;
-                let (pf, rail, horizon) = launch_state(l);
-                let theta0 = Frames::at(jd.0, jd.1).theta0_rad;
-                let geocentric = LocalHorizon::new(pf.latitude_rad, pf.longitude_rad + theta0);
-                launch_horizon = Some(LocalHorizon {
-                    east: geocentric.from_local(&horizon.east),
-                    north: geocentric.from_local(&horizon.north),
-                    up: geocentric.from_local(&horizon.up),
-                });
-                (jd, pf, true, rail)
-            }
-            (None, Some(s)) => {
-                let jd = parse_epoch("initial_state.epoch_utc", &s.epoch_utc)?;
-                let frames = Frames::at(jd.0, jd.1);
-                let pf =
-                    initial_planet_fixed(s, &frames, environment.omega_rad_s, environment.shape)
-                        .ok_or_else(|| ModelError {
-                            path: "initial_state".into(),
-                            message: "needs exactly one of `orbit` and `planet_fixed`".into(),
-                        })?;
-                (jd, pf, false, 0.0)
-            }
-            (None, None) => {
-                return Err(ModelError {
-                    path: "launch".into(),
-                    message: "needs `launch` or `initial_state`".into(),
-                })
-            }
-        };
+        let Start {
+            frames,
+            state,
+            on_rail,
+            rail_length_m: rail,
+            launch_horizon,
+        } = Start::of(p, &environment)?;
         let y0 = SphericalState::from([
             state.radius_m,
             state.latitude_rad,
@@ -228,7 +337,7 @@ impl Model {
         let model = Model {
             env: environment,
             vehicle,
-            frames: Frames::at(epoch_jd, epoch_utc),
+            frames,
             rail_length_m: rail,
             origin,
             launch_horizon,
@@ -237,10 +346,14 @@ impl Model {
             lowest: 0,
             ignited_at: vec![None; n_engines],
             on_rail,
+            rising: false,
             axis: None,
             aero: model.vehicle.aero_of(0),
             air_layer: None,
             cd_piece: None,
+            stage_start_s: 0.0,
+            steer: Steer::Free,
+            law: 0,
         };
         Ok((model, config, y0))
     }
@@ -334,7 +447,7 @@ impl Model {
         lon: f64,
         u_v: &Vector3<f64>,
     ) -> Vector3<f64> {
-        match self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing) {
+        match self.pointing(cfg) {
             Some(Pointing::Local {
                 pitch_rad,
                 heading_rad,
@@ -347,8 +460,85 @@ impl Model {
                 Some(d) => self.horizon_inertial(t, delta, lon).to_local(&d),
                 None => *u_v,
             },
+            Some(Pointing::GravityTurn {
+                kick_rad,
+                rate_rad_s,
+                ..
+            }) => match cfg.steer {
+                Steer::Pitching { t0_s, heading_rad } => {
+                    let tilt = (rate_rad_s * (t - t0_s)).min(*kick_rad);
+                    frames::direction_enu(std::f64::consts::FRAC_PI_2 - tilt, heading_rad)
+                }
+                Steer::Holding {
+                    pitch_rad,
+                    heading_rad,
+                } => frames::direction_enu(pitch_rad, heading_rad),
+                _ => *u_v,
+            },
+            Some(Pointing::PitchTable {
+                time_s,
+                pitch_rad,
+                heading_rad,
+            }) => {
+                let tau = t - cfg.stage_start_s;
+                frames::direction_enu(
+                    crate::vehicle::table_at(time_s, pitch_rad, tau),
+                    crate::vehicle::table_at(time_s, heading_rad, tau),
+                )
+            }
+            Some(Pointing::Tangent {
+                a,
+                b_per_s,
+                c,
+                d_per_s,
+                heading_rad,
+                ..
+            }) => {
+                let tau = t - cfg.stage_start_s;
+                let pitch = (a + b_per_s * tau).atan2(c + d_per_s * tau);
+                match &cfg.steer {
+                    Steer::Tangent {
+                        horizon: Some(h),
+                        heading_rad,
+                    } => {
+                        let (sp, cp) = pitch.sin_cos();
+                        let (sh, ch) = heading_rad.sin_cos();
+                        let d = h.east * (cp * sh) + h.north * (cp * ch) + h.up * sp;
+                        self.horizon_inertial(t, delta, lon).to_local(&d)
+                    }
+                    Steer::Tangent {
+                        horizon: None,
+                        heading_rad,
+                    } => frames::direction_enu(pitch, *heading_rad),
+                    _ => frames::direction_enu(pitch, *heading_rad),
+                }
+            }
             _ => *u_v,
         }
+    }
+
+    /// The law steering the lowest stage of `cfg` (`None`: the payload alone).
+    #[inline]
+    pub fn pointing(&self, cfg: &Config) -> Option<&Pointing> {
+        self.vehicle.stages.get(cfg.lowest).map(|s| s.law(cfg.law))
+    }
+
+    /// The heading of the velocity relative to the air at state `y`, rad.
+    pub fn air_heading_rad(&self, y: &SphericalState) -> f64 {
+        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+        let (u, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
+        if u.x == 0.0 && u.y == 0.0 {
+            y[spherical::HEADING]
+        } else {
+            u.x.atan2(u.y)
+        }
+    }
+
+    /// The flight-path angle of the velocity relative to the air at state `y`, rad.
+    pub fn air_flight_path_angle_rad(&self, y: &SphericalState) -> f64 {
+        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+        let (u, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
+        u.z.clamp(-1.0, 1.0).asin()
     }
 
     /// The body axis of configuration `cfg` at state `y`, inertial axes.
@@ -493,11 +683,7 @@ impl Model {
     pub fn loads(&self, cfg: &Config, t: f64, y: &SphericalState) -> Forces {
         // (In wind the axis and the drag part from the ground-relative direction.)
         let along_velocity = self.env.wind.is_none()
-            && (cfg.on_rail
-                || matches!(
-                    self.vehicle.stages.get(cfg.lowest).map(|s| &s.pointing),
-                    None | Some(Pointing::Velocity)
-                ));
+            && (cfg.on_rail || matches!(self.pointing(cfg), None | Some(Pointing::Velocity)));
         if !along_velocity {
             return self.spherical_rhs(cfg, t, y).1;
         }
@@ -542,7 +728,8 @@ impl Model {
             y[spherical::MASS],
         );
         let f = forces.specific_force_enu;
-        let wind = if cfg.on_rail {
+        let held = cfg.on_rail || cfg.rising;
+        let wind = if held {
             // On the rail (or held on the pad) only the force along it acts; the rail takes the rest.
             let along = f.dot(&u_v);
             forces.specific_force_enu = u_v * along;
@@ -557,15 +744,20 @@ impl Model {
                 side_m_s2: f.dot(&Vector3::new(ca, -sa, 0.0)),
             }
         };
-        let dy = spherical::derivatives_with_trig(
+        let mut dy = spherical::derivatives_with_trig(
             y,
             trig,
             &self.env.gravity,
             self.env.omega_rad_s,
             wind,
             forces.mass_flow_kg_s,
-            cfg.on_rail,
+            held,
         );
+        if matches!(cfg.steer, Steer::Pitching { .. }) {
+            // A gravity turn's pitch-over keeps its plane: yaw control trims the sideways drift
+            // (the heading of a near-vertical velocity is singular; see Pointing::GravityTurn).
+            dy[spherical::HEADING] = 0.0;
+        }
         (dy, forces)
     }
 
@@ -634,6 +826,9 @@ impl Model {
     /// dynamics' frame is the mean equator of the epoch, frozen; over a flight of hours the mean
     /// equator moves by well under 0.001 arcsec, so the epoch's matrix serves.
     pub fn elements_of_date(&self, t_s: f64, y: &SphericalState) -> orbit::Elements {
+        if self.frames.planet {
+            return self.elements(t_s, y);
+        }
         let c = self.inertial(t_s, y);
         // Computed here, not with the model: only summaries want it (106 nutation terms).
         let m = frames::mod_to_teme(self.frames.epoch_jd);
@@ -658,9 +853,24 @@ impl Model {
 /// and azimuth in the geodetic horizon to the geocentric flight-path angle and heading
 /// (docs/sources/model_derivations.md §3.2: the plumb line leans by phi_gd - delta toward the equator).
 /// Also returns the geodetic horizon's axes in geocentric local (east, north, up) components.
-fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64, LocalHorizon) {
+///
+/// On a benchmark planet (`planet`), a sphere, the latitude is geocentric and the vertical is the
+/// radius.
+fn launch_state(
+    l: &problem::Launch,
+    shape: EarthShape,
+    planet: bool,
+) -> (PlanetFixed, f64, LocalHorizon) {
     let lat_gd = l.latitude_deg.to_radians();
-    let g = earth::geodetic_to_geocentric(lat_gd, l.longitude_deg.to_radians(), l.altitude_m);
+    let g = if planet {
+        earth::Geocentric {
+            radius_m: shape.radius_m(lat_gd) + l.altitude_m,
+            latitude_rad: lat_gd,
+            longitude_rad: l.longitude_deg.to_radians(),
+        }
+    } else {
+        earth::geodetic_to_geocentric(lat_gd, l.longitude_deg.to_radians(), l.altitude_m)
+    };
     let tilt = earth::vertical_deflection_rad(lat_gd, g.latitude_rad);
     let (st, ct) = tilt.sin_cos();
     let geodetic = LocalHorizon {
@@ -669,7 +879,13 @@ fn launch_state(l: &problem::Launch) -> (PlanetFixed, f64, LocalHorizon) {
         up: Vector3::new(0.0, st, ct),
     };
     let d = frames::direction_enu(l.elevation_deg.to_radians(), l.azimuth_deg.to_radians());
-    let (phi, a) = frames::angles_of_enu(&geodetic.from_local(&d));
+    let (phi, mut a) = frames::angles_of_enu(&geodetic.from_local(&d));
+    if l.elevation_deg.to_radians().cos().abs() < 1e-9 {
+        // A vertical launcher: its direction has no heading of its own (the plumb line's lean
+        // would give it one, north or south); the pitch plane is the launcher's azimuth.
+        let horizontal = frames::direction_enu(0.0, l.azimuth_deg.to_radians());
+        a = frames::angles_of_enu(&geodetic.from_local(&horizontal)).1;
+    }
     (
         PlanetFixed {
             radius_m: g.radius_m,
@@ -708,9 +924,9 @@ pub fn relative_direction(u_v: &Vector3<f64>, epsilon_rad: f64, mu_rad: f64) -> 
 fn initial_planet_fixed(
     s: &problem::InitialState,
     f: &Frames,
-    omega: f64,
-    shape: EarthShape,
+    env: &Environment,
 ) -> Option<PlanetFixed> {
+    let (omega, shape) = (env.omega_rad_s, env.shape);
     match (&s.orbit, &s.planet_fixed) {
         (Some(o), None) => {
             let el = orbit::Elements {
@@ -721,7 +937,7 @@ fn initial_planet_fixed(
                 arg_perigee_rad: o.arg_perigee_deg.to_radians(),
                 true_anomaly_rad: o.true_anomaly_deg.to_radians(),
             };
-            let (r, v) = orbit::state_from_elements(&el, MU_EARTH_M3_S2);
+            let (r, v) = orbit::state_from_elements(&el, env.gravity.mu_m3_s2);
             let c = frames::Cartesian {
                 position_m: f.precession * r,
                 velocity_m_s: f.precession * v,

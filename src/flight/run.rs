@@ -1,7 +1,7 @@
 //! One flight in progress: its initialisation, the actions of the sequence, the integration of a
 //! phase up to the next action, the events that end a phase, and the stops.
 
-use super::model::{Config, Model};
+use super::model::{Config, Model, Steer};
 use super::record::{self, Peak, Tracker};
 use super::sequence::{Action, Armed, Sequencer};
 use super::{EventRecord, FlightStatus, FlyOptions};
@@ -22,6 +22,10 @@ type EventFunction<'a> = Box<dyn Fn(f64, &SphericalState) -> f64 + 'a>;
 /// A zero-length rail (a pad) releases the vehicle once it has moved this far, m.
 const PAD_RELEASE_M: f64 = 1e-6;
 
+/// A gravity turn that starts within this angle of the vertical rises with its direction
+/// held (see [`Pointing::GravityTurn`]), rad (1 deg).
+const RISE_WITHIN_RAD: f64 = 0.017_453_292_519_943_295;
+
 /// The state events a phase can end on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StateEvent {
@@ -38,6 +42,8 @@ pub enum StateEvent {
     Layer(usize),
     /// The Mach number crosses a point of the Cd table in use (its index in the table).
     MachPoint(usize),
+    /// A gravity turn's air-relative flight-path angle falls to its held pitch.
+    Aligned,
 }
 
 /// What a finished run hands back.
@@ -77,6 +83,8 @@ pub struct Run<'m> {
     events: Vec<EventRecord>,
     seq: Sequencer,
     burnt_out: Vec<bool>,
+    /// Propellant each engine had burnt when it stopped, kg (a cutoff leaves the rest).
+    burnt_kg: Vec<f64>,
     captured: Vec<bool>,
     kick_rad: Option<f64>,
     kick_due: bool,
@@ -154,6 +162,7 @@ impl<'m> Run<'m> {
             events: Vec::new(),
             seq: Sequencer::default(),
             burnt_out: vec![false; v.engines.len()],
+            burnt_kg: vec![0.0; v.engines.len()],
             captured: vec![false; v.stages.len()],
             kick_rad: problem
                 .sequence
@@ -197,9 +206,15 @@ impl<'m> Run<'m> {
         let v = &model.vehicle;
         for (i, e) in v.engines.iter().enumerate() {
             self.seq.wait(&e.ignition, Action::Ignite(i));
+            if let Some(c) = &e.cutoff {
+                self.seq.wait(c, Action::Cutoff(i));
+            }
         }
         for (i, s) in v.stages.iter().enumerate() {
             self.seq.wait(&s.separation, Action::Separate(i));
+            for (k, (at, _)) in s.phases.iter().enumerate() {
+                self.seq.wait(at, Action::Steer(i, k + 1));
+            }
             if let Pointing::Inertial {
                 capture: Some(c), ..
             } = &s.pointing
@@ -258,6 +273,86 @@ impl<'m> Run<'m> {
             }
             _ => None,
         };
+        self.cfg.law = 0;
+        self.start_law();
+    }
+
+    /// The lowest stage's law `cfg.law` takes over now: its time starts, its state is set and
+    /// its instants are scheduled.
+    fn start_law(&mut self) {
+        let s = self.cfg.lowest;
+        self.cfg.stage_start_s = self.t;
+        self.cfg.steer = Steer::Free;
+        self.cfg.rising = false;
+        match self.model.pointing(&self.cfg) {
+            Some(Pointing::GravityTurn { kick_time_s, .. }) => {
+                self.seq.schedule(self.t + kick_time_s, Action::Kick(s));
+                // A vertical launcher's plumb line leans up to 0.19 deg from the radius.
+                self.cfg.rising = self.y[spherical::FPA].cos().abs() < RISE_WITHIN_RAD.sin();
+            }
+            Some(Pointing::PitchTable { time_s, .. }) => {
+                for &k in time_s {
+                    self.seq.schedule(self.t + k, Action::Breakpoint);
+                }
+            }
+            Some(&Pointing::Tangent {
+                frame,
+                heading_rad,
+                from_velocity,
+                ..
+            }) => {
+                let (lat, lon) = (self.y[spherical::LAT], self.y[spherical::LON]);
+                let heading_rad = if from_velocity {
+                    heading_rad + self.model.air_heading_rad(&self.y)
+                } else {
+                    heading_rad
+                };
+                self.cfg.steer = Steer::Tangent {
+                    horizon: (frame == crate::problem::TangentFrame::Inertial)
+                        .then(|| self.model.horizon_inertial(self.t, lat, lon)),
+                    heading_rad,
+                };
+            }
+            _ => {}
+        }
+    }
+
+    /// A gravity turn's steps: the pitch-over starts (`end` false) or reaches its angle.
+    fn kick(&mut self, s: usize, end: bool) {
+        let stage = &self.model.vehicle.stages[s];
+        let Some(&Pointing::GravityTurn {
+            kick_rad,
+            rate_rad_s,
+            ..
+        }) = self.model.pointing(&self.cfg)
+        else {
+            return;
+        };
+        match (end, self.cfg.steer) {
+            (false, Steer::Free) if s == self.cfg.lowest => {
+                self.cfg.rising = false;
+                self.cfg.steer = Steer::Pitching {
+                    t0_s: self.t,
+                    heading_rad: self.y[spherical::HEADING],
+                };
+                self.seq
+                    .schedule(self.t + kick_rad / rate_rad_s, Action::KickEnd(s));
+                self.record(&format!("{}_pitch_over", stage.name));
+            }
+            (true, Steer::Pitching { heading_rad, .. }) if s == self.cfg.lowest => {
+                let pitch_rad = std::f64::consts::FRAC_PI_2 - kick_rad;
+                if self.model.air_flight_path_angle_rad(&self.y) <= pitch_rad {
+                    self.cfg.steer = Steer::Turning;
+                    self.record(&format!("{}_gravity_turn", stage.name));
+                } else {
+                    self.cfg.steer = Steer::Holding {
+                        pitch_rad,
+                        heading_rad,
+                    };
+                }
+            }
+            _ => {}
+        }
     }
 
     fn apply_kick(&mut self) {
@@ -293,10 +388,24 @@ impl<'m> Run<'m> {
         let v = &model.vehicle;
         match action {
             Action::Ignite(e) => self.ignite(e),
-            Action::Burnout(e) => {
-                if self.cfg.ignited_at[e].take().is_some() {
+            Action::Kick(s) => self.kick(s, false),
+            Action::Steer(s, k) => {
+                if s == self.cfg.lowest {
+                    self.cfg.law = k;
+                    self.start_law();
+                    self.record(&format!("{}_steering_{k}", v.stages[s].name));
+                }
+            }
+            Action::KickEnd(s) => self.kick(s, true),
+            Action::Burnout(e) | Action::Cutoff(e) => {
+                if let Some(t_ign) = self.cfg.ignited_at[e].take() {
+                    let engine = &v.engines[e].engine;
                     self.burnt_out[e] = true;
-                    self.record(&format!("{}_burnout", v.engines[e].engine.name));
+                    self.burnt_kg[e] = engine.propellant_used_kg(self.t - t_ign);
+                    if matches!(action, Action::Cutoff(_)) {
+                        self.record(&format!("{}_cutoff", engine.name));
+                    }
+                    self.record(&format!("{}_burnout", engine.name));
                     let s = v.engines[e].stage;
                     if v.stages[s].engines.iter().all(|&i| self.burnt_out[i]) {
                         self.record(&format!("{}_burnout", v.stages[s].name));
@@ -369,7 +478,7 @@ impl<'m> Run<'m> {
             let eng = &v.engines[e].engine;
             let used = match self.cfg.ignited_at[e] {
                 Some(t_ign) => eng.propellant_used_kg(self.t - t_ign),
-                None if self.burnt_out[e] => eng.propellant_kg,
+                None if self.burnt_out[e] => self.burnt_kg[e],
                 None => 0.0,
             };
             dropped += eng.propellant_kg - used;
@@ -469,6 +578,9 @@ impl<'m> Run<'m> {
             kinds.push(StateEvent::Impact);
         }
         kinds.extend((0..self.seq.armed.len()).map(StateEvent::Condition));
+        if matches!(self.cfg.steer, Steer::Holding { .. }) {
+            kinds.push(StateEvent::Aligned);
+        }
         // The atmosphere's corners that bound the phase's altitude band (only the ceiling from
         // above it).
         let band = self.altitude_band();
@@ -584,6 +696,13 @@ impl<'m> Run<'m> {
                     cached(t, y).map_or_else(|| model.mach(cfg, y), |f| f.mach) - m
                 })
             }
+            StateEvent::Aligned => {
+                let pitch = match cfg.steer {
+                    Steer::Holding { pitch_rad, .. } => pitch_rad,
+                    _ => f64::NEG_INFINITY,
+                };
+                Box::new(move |_t, y| model.air_flight_path_angle_rad(y) - pitch)
+            }
             StateEvent::Condition(i) => {
                 let when = self.seq.armed[i].when.clone();
                 Box::new(move |_t, y| {
@@ -618,7 +737,9 @@ impl<'m> Run<'m> {
                 g: g.as_ref(),
                 direction: match k {
                     StateEvent::RailExit | StateEvent::Condition(_) => Direction::Rising,
-                    StateEvent::Apogee | StateEvent::Impact => Direction::Falling,
+                    StateEvent::Apogee | StateEvent::Impact | StateEvent::Aligned => {
+                        Direction::Falling
+                    }
                     StateEvent::Layer(_) | StateEvent::MachPoint(_) => Direction::Either,
                 },
             })
@@ -711,6 +832,12 @@ impl<'m> Run<'m> {
                 })
             }
             StateEvent::Layer(_) | StateEvent::MachPoint(_) => None,
+            StateEvent::Aligned => {
+                self.cfg.steer = Steer::Turning;
+                let name = &self.model.vehicle.stages[self.cfg.lowest].name;
+                self.record(&format!("{name}_gravity_turn"));
+                None
+            }
             StateEvent::Condition(i) => {
                 let armed = self.seq.armed.remove(i);
                 if let Err(m) = self.act(armed.action) {

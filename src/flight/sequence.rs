@@ -24,6 +24,14 @@ pub enum Action {
     PitchOver,
     /// Stage `i` acquires its held attitude.
     Capture(usize),
+    /// Stage `i`'s gravity turn starts its pitch-over.
+    Kick(usize),
+    /// Stage `i`'s pitch-over reaches its angle.
+    KickEnd(usize),
+    /// Engine `i` is commanded off.
+    Cutoff(usize),
+    /// Stage `.0`'s steering phase `.1` (from 1) takes over.
+    Steer(usize, usize),
     /// A corner of a thrust curve: nothing happens but a step ends here.
     Breakpoint,
     /// One revolution after insertion: the in-orbit check.

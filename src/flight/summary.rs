@@ -236,6 +236,8 @@ pub struct Insertion {
     pub time_s: f64,
     /// Altitude there, m.
     pub altitude_m: f64,
+    /// Mass there, kg (with any propellant a cutoff left).
+    pub mass_kg: f64,
     /// A bound orbit whose lowest altitude over the first revolution (flown with drag) is at least
     /// `stop.orbit_floor_m`; null when the revolution was not flown (`stop.coast_orbits` below 1).
     pub in_orbit: Option<bool>,
@@ -272,7 +274,8 @@ pub struct OrbitSummary {
     pub period_s: Option<f64>,
 }
 
-fn orbit_summary(el: &crate::orbit::Elements, mu: f64) -> OrbitSummary {
+/// `el` under gravitational parameter `mu`, altitudes above the equatorial radius `radius_m`.
+fn orbit_summary(el: &crate::orbit::Elements, mu: f64, radius_m: f64) -> OrbitSummary {
     let bound = el.eccentricity < 1.0;
     OrbitSummary {
         semi_major_axis_m: el.semi_major_axis_m,
@@ -281,8 +284,8 @@ fn orbit_summary(el: &crate::orbit::Elements, mu: f64) -> OrbitSummary {
         raan_deg: el.raan_rad.to_degrees(),
         arg_perigee_deg: el.arg_perigee_rad.to_degrees(),
         true_anomaly_deg: el.true_anomaly_rad.to_degrees(),
-        perigee_altitude_m: el.perigee_altitude_m(),
-        apogee_altitude_m: bound.then(|| el.apogee_altitude_m()),
+        perigee_altitude_m: el.perigee_radius_m() - radius_m,
+        apogee_altitude_m: bound.then(|| el.apogee_radius_m() - radius_m),
         period_s: bound.then(|| el.period_s(mu)),
     }
 }
@@ -303,7 +306,7 @@ fn at<'a>(flight: &'a Flight, name: &str) -> Option<&'a EventRecord> {
 
 fn insertion(flight: &Flight, e: &EventRecord) -> Insertion {
     let model = &flight.model;
-    let mu = model.env.gravity.mu_m3_s2;
+    let (mu, radius) = (model.env.gravity.mu_m3_s2, model.env.gravity.radius_m);
     let el = model.elements(e.time_s, &e.state);
     let bound = el.eccentricity < 1.0;
     let lowest = flight
@@ -313,14 +316,15 @@ fn insertion(flight: &Flight, e: &EventRecord) -> Insertion {
     Insertion {
         time_s: e.time_s,
         altitude_m: e.altitude_m,
+        mass_kg: e.state[spherical::MASS],
         in_orbit: if bound && el.perigee_radius_m() > crate::earth::POLAR_RADIUS_M {
             lowest.map(|h| h >= flight.orbit_floor_m)
         } else {
             Some(false)
         },
         lowest_altitude_m: lowest,
-        orbit: orbit_summary(&el, mu),
-        orbit_of_date: orbit_summary(&model.elements_of_date(e.time_s, &e.state), mu),
+        orbit: orbit_summary(&el, mu, radius),
+        orbit_of_date: orbit_summary(&model.elements_of_date(e.time_s, &e.state), mu, radius),
     }
 }
 
@@ -381,7 +385,7 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
                 vz_m_s: eci.velocity_m_s.z,
             },
         },
-        orbit: orbit_summary(&el, mu),
+        orbit: orbit_summary(&el, mu, model.env.gravity.radius_m),
         rhs_evaluations: flight.stats.rhs_evaluations,
         steps: flight.stats.steps,
         rejected_steps: flight.stats.rejected_steps,

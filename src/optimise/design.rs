@@ -120,12 +120,34 @@ pub fn needs_coast(quantity: &str) -> bool {
 
 pub use crate::flight::summary::quantity;
 
+/// Does `name` name a number of the summary or the problem? The insertion of a first guess
+/// that falls short of orbit is not in its summary: its quantities are checked against the
+/// insertion's fields (its flights are failures until the optimiser reaches orbit, not a
+/// misspelt name).
 fn quantity_exists(summary: &Value, problem: &Value, name: &str) -> bool {
-    let pointer = |v: &Value| {
+    let pointer = |v: &Value, name: &str| {
         let p: String = name.split('.').map(|s| format!("/{s}")).collect();
         v.pointer(&p).is_some()
     };
-    pointer(summary) || pointer(problem)
+    let unreached = || {
+        let Some(rest) = name.strip_prefix("insertion.") else {
+            return false;
+        };
+        if summary.get("insertion").is_some() {
+            return false;
+        }
+        match rest.split_once('.') {
+            Some(("orbit" | "orbit_of_date", element)) => {
+                pointer(summary, &format!("orbit.{element}"))
+            }
+            Some(_) => false,
+            None => matches!(
+                rest,
+                "time_s" | "altitude_m" | "mass_kg" | "in_orbit" | "lowest_altitude_m"
+            ),
+        }
+    };
+    pointer(summary, name) || pointer(problem, name) || unreached()
 }
 
 impl DesignProblem {

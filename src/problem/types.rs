@@ -165,6 +165,38 @@ pub struct Environment {
     /// The wind (none by default).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<Wind>,
+    /// A benchmark planet instead of the Earth: a sphere with point-mass gravity of the given
+    /// constants (needs `gravity: "spherical"` and `earth_shape: "sphere"`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub planet: Option<Planet>,
+    /// The constants of `atmosphere: "exponential"`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponential_atmosphere: Option<ExponentialAtmosphere>,
+}
+
+/// A benchmark planet: a sphere with point-mass gravity. Its inertial frame has its x axis
+/// through longitude 0 at the epoch and its z axis along the rotation axis (no precession): the
+/// frame of the benchmark's published elements; `orbit` and `orbit_of_date` coincide.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Planet {
+    /// Gravitational parameter, m^3/s^2.
+    pub mu_m3_s2: f64,
+    /// Radius of the sphere, m.
+    pub radius_m: f64,
+    /// Rotation rate, rad/s (`earth_rotation: false` still stops it).
+    pub rotation_rad_s: f64,
+}
+
+/// An isothermal exponential atmosphere: rho = rho0 exp(-h / H). Pressure and temperature follow
+/// from hydrostatic balance at the planet's surface gravity: p = rho g0 H, T = g0 H / R_air.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExponentialAtmosphere {
+    /// Density at zero altitude, kg/m^3.
+    pub density_kg_m3: f64,
+    /// Scale height, m.
+    pub scale_height_m: f64,
 }
 
 /// A number or a list of numbers.
@@ -175,6 +207,16 @@ pub enum OneOrMany {
     One(f64),
     /// A list.
     Many(Vec<f64>),
+}
+
+impl OneOrMany {
+    /// `n` values: one repeated, or the list as given (validation checks its length).
+    pub fn expand(&self, n: usize) -> Vec<f64> {
+        match self {
+            OneOrMany::One(v) => vec![*v; n],
+            OneOrMany::Many(v) => v.clone(),
+        }
+    }
 }
 
 /// The wind: constant (`speed_m_s` and `from_deg` numbers), a profile (`altitude_m`,
@@ -283,6 +325,8 @@ impl Default for Environment {
             earth_shape: EarthShape::default(),
             earth_rotation: true,
             wind: None,
+            planet: None,
+            exponential_atmosphere: None,
         }
     }
 }
@@ -363,10 +407,24 @@ pub struct Stage {
     /// Thrust direction while this is the lowest stage.
     #[serde(default)]
     pub thrust_direction: ThrustDirection,
+    /// Later steering laws of this stage, each from its trigger on (its law's time counts from
+    /// there; modes velocity, local, relative, pitch_table and the tangent laws).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub steering_phases: Vec<SteeringPhase>,
+}
+
+/// A steering law that takes over at a trigger.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteeringPhase {
+    /// When it takes over (event `<stage>_steering_<k>`, k from 1).
+    pub at: Trigger,
+    /// The law.
+    pub thrust_direction: ThrustDirection,
 }
 
 /// How the thrust is pointed.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ThrustDirection {
     /// `velocity` (default: along the relative velocity, the zero-lift gravity turn), `local` (pitch
@@ -398,6 +456,103 @@ pub struct ThrustDirection {
     /// lowest); before, the stage keeps the axis of the stack it separated from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub capture: Option<Trigger>,
+    /// Mode `gravity_turn`: when the pitch-over starts, s after the stage's start (lift-off for
+    /// the first stage).
+    #[serde(default)]
+    pub kick_time_s: f64,
+    /// ... how far the axis tips from the vertical, deg.
+    #[serde(default)]
+    pub kick_deg: f64,
+    /// ... at what rate, deg/s (default 1).
+    #[serde(default = "default_one")]
+    pub kick_rate_deg_s: f64,
+    /// Mode `pitch_table`: pitch and heading in the local horizon against time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<PitchTable>,
+    /// Modes `linear_tangent` and `bilinear_tangent`: tan(pitch) = (a + b t) / (c + d t), t from
+    /// the stage's start. a:
+    #[serde(default)]
+    pub tangent_a: f64,
+    /// ... b, 1/s.
+    #[serde(default)]
+    pub tangent_b_per_s: f64,
+    /// ... c (bilinear only; default 1).
+    #[serde(default = "default_one")]
+    pub tangent_c: f64,
+    /// ... d, 1/s (bilinear only).
+    #[serde(default)]
+    pub tangent_d_per_s: f64,
+    /// ... the frame the pitch is measured in: `local` (the local horizon, moving with the
+    /// vehicle) or `inertial` (default: the local horizon at the stage's start, frozen in inertial
+    /// space).
+    #[serde(default)]
+    pub tangent_frame: TangentFrame,
+    /// ... how `heading_deg` is taken: `absolute` (default: from north in the law's horizon) or
+    /// `velocity` (added to the heading of the air-relative velocity where the law starts: the
+    /// plane of flight goes on).
+    #[serde(default)]
+    pub tangent_heading: TangentHeading,
+}
+
+/// How a tangent law's heading is taken.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TangentHeading {
+    /// From north in the law's horizon.
+    #[default]
+    Absolute,
+    /// Added to the velocity's heading where the law starts.
+    Velocity,
+}
+
+impl Default for ThrustDirection {
+    /// Along the velocity; every other field at its file default (as when it is left out).
+    fn default() -> Self {
+        ThrustDirection {
+            mode: ThrustMode::default(),
+            pitch_deg: 0.0,
+            heading_deg: 0.0,
+            epsilon_deg: 0.0,
+            mu_deg: 0.0,
+            frame: AttitudeFrame::default(),
+            capture: None,
+            kick_time_s: 0.0,
+            kick_deg: 0.0,
+            kick_rate_deg_s: 1.0,
+            table: None,
+            tangent_a: 0.0,
+            tangent_b_per_s: 0.0,
+            tangent_c: 1.0,
+            tangent_d_per_s: 0.0,
+            tangent_frame: TangentFrame::default(),
+            tangent_heading: TangentHeading::default(),
+        }
+    }
+}
+
+/// The frame of a tangent steering law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum TangentFrame {
+    /// The local horizon at the stage's start, frozen in inertial space.
+    #[default]
+    Inertial,
+    /// The local horizon, moving with the vehicle.
+    Local,
+}
+
+/// A pitch programme: pitch and heading in the local horizon, linear between the points and
+/// held beyond the ends.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PitchTable {
+    /// Times after the stage's start, s, strictly increasing.
+    pub time_s: Vec<f64>,
+    /// Pitch above the local horizontal at each time, deg.
+    pub pitch_deg: Vec<f64>,
+    /// Heading from north at each time, deg (one value: held; default: `heading_deg`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading_deg: Option<OneOrMany>,
 }
 
 /// The frame of a held inertial attitude.
@@ -429,6 +584,15 @@ pub enum ThrustMode {
     Inherit,
     /// At angles epsilon and mu from the velocity (the seed paper's Eq. 14).
     Relative,
+    /// Vertical rise, a pitch-over to `kick_deg` from the vertical, held until the velocity
+    /// falls to it, then along the air-relative velocity (the zero-lift turn).
+    GravityTurn,
+    /// A pitch (and heading) programme against time.
+    PitchTable,
+    /// tan(pitch) = a + b t.
+    LinearTangent,
+    /// tan(pitch) = (a + b t) / (c + d t).
+    BilinearTangent,
 }
 
 /// An engine or motor.
@@ -472,6 +636,10 @@ pub struct Engine {
     /// When it ignites (default: at lift-off).
     #[serde(default)]
     pub ignition: Trigger,
+    /// A commanded shutdown before the propellant is gone (a liquid engine): thrust stops, the
+    /// propellant left stays in the stage. Default: none, it burns to depletion.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cutoff: Option<Trigger>,
 }
 
 /// A thrust curve in a file: RASP `.eng` or CSV (by the file's extension).

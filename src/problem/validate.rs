@@ -57,6 +57,11 @@ impl Checker {
     }
 }
 
+/// A value as the problem file spells it (`"gravity_turn"`, not `GravityTurn`).
+fn spelt<T: serde::Serialize>(t: &T) -> String {
+    serde_json::to_string(t).unwrap_or_default()
+}
+
 /// Strictly increasing, finite, within [lo, hi].
 fn increasing(c: &mut Checker, path: &str, xs: &[f64], lo: f64, hi: f64) {
     for (i, &x) in xs.iter().enumerate() {
@@ -79,10 +84,76 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
         c.push("name", "an empty name", "allowed: any non-empty text");
     }
     start(&mut c, p);
+    planet_and_air(&mut c, p);
     wind(&mut c, p);
     vehicle(&mut c, p);
     sequence_integrator_stop(&mut c, p);
     c.issues
+}
+
+/// The benchmark planet and the exponential atmosphere.
+fn planet_and_air(c: &mut Checker, p: &Problem) {
+    use crate::atmosphere::AtmosphereKind;
+    use crate::earth::EarthShape;
+    use crate::gravity::GravityModel;
+    let env = &p.environment;
+    if let Some(planet) = &env.planet {
+        c.positive(
+            "environment.planet.mu_m3_s2",
+            planet.mu_m3_s2,
+            1e22,
+            "m^3/s^2",
+        );
+        c.positive("environment.planet.radius_m", planet.radius_m, 1e9, "m");
+        c.range(
+            "environment.planet.rotation_rad_s",
+            planet.rotation_rad_s,
+            -1e-2,
+            1e-2,
+            "rad/s",
+        );
+        if env.gravity != GravityModel::Spherical {
+            c.push(
+                "environment.gravity",
+                format!("{} with a `planet`", spelt(&env.gravity)),
+                "allowed: \"spherical\" (a benchmark planet has point-mass gravity)",
+            );
+        }
+        if env.earth_shape != EarthShape::Sphere {
+            c.push(
+                "environment.earth_shape",
+                format!("{} with a `planet`", spelt(&env.earth_shape)),
+                "allowed: \"sphere\" (a benchmark planet is a sphere of its radius)",
+            );
+        }
+    }
+    match (&env.exponential_atmosphere, env.atmosphere) {
+        (Some(e), AtmosphereKind::Exponential) => {
+            c.positive(
+                "environment.exponential_atmosphere.density_kg_m3",
+                e.density_kg_m3,
+                1e3,
+                "kg/m^3",
+            );
+            c.positive(
+                "environment.exponential_atmosphere.scale_height_m",
+                e.scale_height_m,
+                1e6,
+                "m",
+            );
+        }
+        (None, AtmosphereKind::Exponential) => c.push(
+            "environment.exponential_atmosphere",
+            "nothing, with atmosphere \"exponential\"",
+            "allowed: {\"density_kg_m3\": 1.225, \"scale_height_m\": 7200}",
+        ),
+        (Some(_), other) => c.push(
+            "environment.exponential_atmosphere",
+            format!("constants with atmosphere {}", spelt(&other)),
+            "allowed: only with atmosphere \"exponential\"",
+        ),
+        (None, _) => {}
+    }
 }
 
 /// The checks of where the flight starts: a launch or a given state.
@@ -412,12 +483,22 @@ fn event_names(p: &Problem) -> BTreeSet<String> {
         if s.thrust_direction.capture.is_some() {
             out.insert(format!("{}_attitude", s.name));
         }
+        if s.thrust_direction.mode == ThrustMode::GravityTurn {
+            out.insert(format!("{}_pitch_over", s.name));
+            out.insert(format!("{}_gravity_turn", s.name));
+        }
+        for k in 1..=s.steering_phases.len() {
+            out.insert(format!("{}_steering_{k}", s.name));
+        }
         if !s.engines.is_empty() {
             out.insert(format!("{}_burnout", s.name));
         }
         for e in &s.engines {
             out.insert(format!("{}_ignition", e.name));
             out.insert(format!("{}_burnout", e.name));
+            if e.cutoff.is_some() {
+                out.insert(format!("{}_cutoff", e.name));
+            }
         }
     }
     out
@@ -518,8 +599,132 @@ fn stage(
             "allowed: frame and capture with mode \"inertial\" only",
         );
     }
+    steering(c, &format!("{sp}.thrust_direction"), td);
+    steering_phases(c, &sp, s, events);
     for (ei, e) in s.engines.iter().enumerate() {
         engine(c, &format!("{sp}.engines.{ei}"), e, events);
+    }
+}
+
+/// A stage's later steering laws: a trigger each, and a law that needs no state from before.
+fn steering_phases(c: &mut Checker, sp: &str, s: &Stage, events: &BTreeSet<String>) {
+    for (k, phase) in s.steering_phases.iter().enumerate() {
+        let pp = format!("{sp}.steering_phases.{k}");
+        trigger(c, &format!("{pp}.at"), &phase.at, events);
+        let td = &phase.thrust_direction;
+        if matches!(
+            td.mode,
+            ThrustMode::GravityTurn | ThrustMode::Inertial | ThrustMode::Inherit
+        ) {
+            c.push(
+                &format!("{pp}.thrust_direction.mode"),
+                spelt(&td.mode),
+                "allowed: velocity, local, relative, pitch_table, linear_tangent or \
+                 bilinear_tangent (a steering phase starts in flight)",
+            );
+        }
+        for (field, x, lo, hi) in [
+            ("pitch_deg", td.pitch_deg, -90.0, 90.0),
+            ("heading_deg", td.heading_deg, -360.0, 360.0),
+            ("epsilon_deg", td.epsilon_deg, -90.0, 90.0),
+            ("mu_deg", td.mu_deg, -90.0, 90.0),
+        ] {
+            c.range(&format!("{pp}.thrust_direction.{field}"), x, lo, hi, "deg");
+        }
+        steering(c, &format!("{pp}.thrust_direction"), td);
+    }
+}
+
+/// The steering laws' fields: in range, and only with their modes.
+fn steering(c: &mut Checker, tp: &str, td: &super::ThrustDirection) {
+    use super::TangentFrame;
+    let mode = td.mode;
+    if mode == ThrustMode::GravityTurn {
+        c.range(&format!("{tp}.kick_time_s"), td.kick_time_s, 0.0, 1e5, "s");
+        c.range(&format!("{tp}.kick_deg"), td.kick_deg, 0.0, 90.0, "deg");
+        c.positive(
+            &format!("{tp}.kick_rate_deg_s"),
+            td.kick_rate_deg_s,
+            90.0,
+            "deg/s",
+        );
+    } else if td.kick_time_s != 0.0 || td.kick_deg != 0.0 || td.kick_rate_deg_s != 1.0 {
+        c.push(
+            tp,
+            "kick fields with a mode other than \"gravity_turn\"",
+            "allowed: kick_time_s, kick_deg and kick_rate_deg_s with mode \"gravity_turn\" only",
+        );
+    }
+    match (&td.table, mode == ThrustMode::PitchTable) {
+        (Some(t), true) => {
+            let n = t.time_s.len();
+            if n == 0 || t.pitch_deg.len() != n {
+                c.push(
+                    &format!("{tp}.table"),
+                    format!("{n} times and {} pitches", t.pitch_deg.len()),
+                    "allowed: the same number (at least 1) of each",
+                );
+            }
+            increasing(c, &format!("{tp}.table.time_s"), &t.time_s, 0.0, 1e5);
+            for (i, &p) in t.pitch_deg.iter().enumerate() {
+                c.range(&format!("{tp}.table.pitch_deg.{i}"), p, -90.0, 90.0, "deg");
+            }
+            let headings = t.heading_deg.as_ref().map_or(vec![], |h| h.expand(n));
+            if t.heading_deg.is_some() && headings.len() != n {
+                c.push(
+                    &format!("{tp}.table.heading_deg"),
+                    format!("{} headings for {n} times", headings.len()),
+                    "allowed: one heading, or one per time",
+                );
+            }
+            for (i, &h) in headings.iter().enumerate() {
+                c.range(
+                    &format!("{tp}.table.heading_deg.{i}"),
+                    h,
+                    -360.0,
+                    360.0,
+                    "deg",
+                );
+            }
+        }
+        (None, true) => c.push(
+            &format!("{tp}.table"),
+            "nothing, with mode \"pitch_table\"",
+            "allowed: {\"time_s\": [...], \"pitch_deg\": [...]}",
+        ),
+        (Some(_), false) => c.push(
+            &format!("{tp}.table"),
+            "a table with a mode other than \"pitch_table\"",
+            "allowed: a table with mode \"pitch_table\" only",
+        ),
+        (None, false) => {}
+    }
+    let tangent = matches!(
+        mode,
+        ThrustMode::LinearTangent | ThrustMode::BilinearTangent
+    );
+    let bilinear_fields = td.tangent_c != 1.0 || td.tangent_d_per_s != 0.0;
+    let tangent_fields = td.tangent_a != 0.0
+        || td.tangent_b_per_s != 0.0
+        || td.tangent_frame != TangentFrame::Inertial
+        || td.tangent_heading != super::TangentHeading::Absolute;
+    if (!tangent && (tangent_fields || bilinear_fields))
+        || (mode == ThrustMode::LinearTangent && bilinear_fields)
+    {
+        c.push(
+            tp,
+            format!("tangent fields with mode {}", spelt(&mode)),
+            "allowed: tangent_a, tangent_b_per_s, tangent_frame and tangent_heading with the tangent modes; \
+             tangent_c and tangent_d_per_s with \"bilinear_tangent\" only",
+        );
+    }
+    for (field, x) in [
+        ("tangent_a", td.tangent_a),
+        ("tangent_b_per_s", td.tangent_b_per_s),
+        ("tangent_c", td.tangent_c),
+        ("tangent_d_per_s", td.tangent_d_per_s),
+    ] {
+        c.range(&format!("{tp}.{field}"), x, -1e6, 1e6, "");
     }
 }
 
@@ -570,6 +775,9 @@ fn engine(c: &mut Checker, path: &str, e: &Engine, events: &BTreeSet<String>) {
         }
     }
     trigger(c, &format!("{path}.ignition"), &e.ignition, events);
+    if let Some(t) = &e.cutoff {
+        trigger(c, &format!("{path}.cutoff"), t, events);
+    }
 }
 
 /// A constant-thrust engine: exactly two of thrust_n, isp_s and burn_time_s.

@@ -53,6 +53,11 @@ pub(super) struct Sqp<'a> {
     last_step: f64,
     still: usize,
     f_change: f64,
+    /// Whether the last step was a full step to the edge of the trust region (the region,
+    /// not the problem, limited it: no stall).
+    trust_limited: bool,
+    /// Whether the Hessian model has been started afresh after a stall (once per run).
+    restarted: bool,
     tested: usize,
     best_stationarity: f64,
     noise: Noise,
@@ -164,6 +169,8 @@ impl<'a> Sqp<'a> {
             last_step: 0.0,
             still: 0,
             f_change: f64::INFINITY,
+            trust_limited: false,
+            restarted: false,
             tested: 0,
             best_stationarity: f64::INFINITY,
             noise: opt.noise.clone(),
@@ -171,6 +178,25 @@ impl<'a> Sqp<'a> {
             fresh: true,
             kkt: KktMeasures::unknown(),
         })
+    }
+
+    /// After a stall, start the Hessian model afresh at the iterate, once: a BFGS model built
+    /// along a long path can stall a run that a fresh one finishes. False if done already.
+    pub(super) fn restart(&mut self) -> bool {
+        if self.restarted {
+            return false;
+        }
+        self.restarted = true;
+        self.b = initial_hessian(&self.der, &self.noise, &self.opt.steps, self.f_scale);
+        self.radius = self.radius.max(self.opt.trust_radius);
+        self.still = 0;
+        self.best_stationarity = f64::INFINITY;
+        true
+    }
+
+    /// Whether the Hessian model was started afresh after a stall.
+    pub(super) fn was_restarted(&self) -> bool {
+        self.restarted
     }
 
     /// Whether the iterate is new since the last call (so that the observer sees it once).
@@ -729,7 +755,8 @@ impl<'a> Sqp<'a> {
         );
         self.evaluations += der_new.evaluations;
         self.update_hessian(&s, &der_new, &sub.lambda);
-        if alpha == 1.0 && d_norm >= 0.9 * self.radius {
+        self.trust_limited = alpha == 1.0 && d_norm >= 0.9 * self.radius;
+        if self.trust_limited {
             self.radius = (2.0 * self.radius).min(1.0);
         } else if alpha < 1.0 {
             self.radius = (alpha * d_norm).max(MIN_RADIUS);
@@ -759,7 +786,9 @@ impl<'a> Sqp<'a> {
         let improving = k.stationarity < 0.5 * self.best_stationarity;
         self.best_stationarity = self.best_stationarity.min(k.stationarity);
         let small = self.last_step <= self.opt.tolerance;
-        let flat = feasible && self.f_change <= f_tol;
+        // A full step to the edge of the trust region (which then grows) is progress the region
+        // held back, whatever the objective did.
+        let flat = feasible && self.f_change <= f_tol && !self.trust_limited;
         if (small || flat) && !improving {
             self.still += 1;
         } else {

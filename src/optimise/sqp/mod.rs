@@ -239,12 +239,20 @@ pub fn sqp(
         if run.take_fresh() {
             observer.iteration(&run.row(&sub));
         }
-        if let Some(stop) = run.terminate(&sub, observer) {
-            break stop;
+        let stop = match run.terminate(&sub, observer) {
+            Some(stop) => Some(stop),
+            None => run.step(&sub).err(),
+        };
+        match stop {
+            Some((SqpStatus::Stalled(_), _)) if run.restart() => {}
+            Some(stop) => break stop,
+            None => {}
         }
-        if let Err(stop) = run.step(&sub) {
-            break stop;
-        }
+    };
+    let reason = if run.was_restarted() && status != SqpStatus::Converged {
+        format!("{reason} (after the Hessian model was started afresh at a first stall)")
+    } else {
+        reason
     };
     run.finish(status, reason)
 }
