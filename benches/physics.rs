@@ -32,6 +32,9 @@ fn equations_of_motion(c: &mut Criterion) {
         1.5,
         500.0,
         30_000.0,
+        0.0,
+        0.0,
+        0.0,
     ]);
     c.bench_function(
         "eom: spherical rhs, J2-J4, us76-hybrid, thrust and drag",

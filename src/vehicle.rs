@@ -62,6 +62,15 @@ pub enum Pointing {
     },
     /// The body axis of the stack at separation, held in inertial space.
     Inherit,
+    /// A fin-stabilised body weathercocking at a finite rate: its axis (the state's `AXIS`
+    /// components, inertial) turns toward the air-relative velocity u at
+    /// d(axis)/dt = k (u - (u . axis) axis), an angular rate k sin(alpha), and is otherwise held
+    /// in inertial space; on the rail (and from the rail's direction at its end) it is the
+    /// rail's. k -> infinity is [`Pointing::Velocity`] (RocketPy's 3-DOF weathercock model).
+    Weathercock {
+        /// k, 1/s.
+        rate_per_s: f64,
+    },
     /// Along the velocity (a vertical rise, off a vertical launcher) until `kick_time_s` after
     /// the stage's start. A rise that starts within 1 deg of the vertical (a vertical launcher,
     /// whose plumb line leans up to 0.19 deg from the geocentric radius) is flown with the
@@ -111,6 +120,17 @@ pub enum Pointing {
         /// Its horizon.
         frame: TangentFrame,
     },
+}
+
+impl Vehicle {
+    /// Whether any stage weathercocks at a finite rate (its axis is then integrated).
+    pub fn weathercocks(&self) -> bool {
+        self.stages.iter().any(|s| {
+            std::iter::once(&s.pointing)
+                .chain(s.phases.iter().map(|(_, p)| p))
+                .any(|p| matches!(p, Pointing::Weathercock { .. }))
+        })
+    }
 }
 
 impl Stage {
@@ -367,7 +387,10 @@ fn pointing(td: &problem::ThrustDirection) -> Pointing {
     let (pitch_rad, heading_rad) = (td.pitch_deg.to_radians(), td.heading_deg.to_radians());
     let (epsilon_rad, mu_rad) = (td.epsilon_deg.to_radians(), td.mu_deg.to_radians());
     match td.mode {
-        ThrustMode::Velocity => Pointing::Velocity,
+        ThrustMode::Velocity => match td.weathercock_rate_per_s {
+            Some(rate_per_s) => Pointing::Weathercock { rate_per_s },
+            None => Pointing::Velocity,
+        },
         ThrustMode::Local => Pointing::Local {
             pitch_rad,
             heading_rad,

@@ -36,7 +36,19 @@ fn fly_both(
     t1: f64,
 ) -> (Vector3<f64>, Vector3<f64>) {
     let rtol = 1e-12;
-    let floors = SVector::<f64, 8>::from([1e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1e3]);
+    let floors = SVector::<f64, 11>::from([
+        1e3,
+        1e-3,
+        1e-3,
+        10.0,
+        1e-3,
+        1e-3,
+        1.0,
+        1e3,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ]);
     let mut st = Stats::default();
     let f_s = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let s = integrate::dopri5(
@@ -97,6 +109,9 @@ fn sustainer_burning(
         fpa_deg.to_radians(),
         80_f64.to_radians(),
         600.0,
+        0.0,
+        0.0,
+        0.0,
         0.0,
     ]);
     (model, cfg, y0)
@@ -168,7 +183,19 @@ fn energy_and_polar_angular_momentum_are_conserved_over_ten_orbits() {
     let p = load("orbit_leo.json");
     let (model, cfg, y0) = Model::new(&p).expect("model");
     let rtol = 1e-12;
-    let floors = SVector::<f64, 8>::from([1e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1e3]);
+    let floors = SVector::<f64, 11>::from([
+        1e3,
+        1e-3,
+        1e-3,
+        10.0,
+        1e-3,
+        1e-3,
+        1.0,
+        1e3,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ]);
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(&cfg, t, y).0;
     let mut st = Stats::default();
     let out = integrate::dopri5(
@@ -204,7 +231,19 @@ fn node_crossings(
     t_end: f64,
 ) -> Vec<(f64, f64, f64)> {
     let rtol = 1e-11;
-    let floors = SVector::<f64, 8>::from([1e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1e3]);
+    let floors = SVector::<f64, 11>::from([
+        1e3,
+        1e-3,
+        1e-3,
+        10.0,
+        1e-3,
+        1e-3,
+        1.0,
+        1e3,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ]);
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let z = |t: f64, y: &SphericalState| model.inertial(t, y).position_m.z;
     let ev = [Event {
@@ -287,8 +326,8 @@ struct MeanA<'a> {
     n: usize,
 }
 
-impl integrate::StepObserver<8> for MeanA<'_> {
-    fn on_step<D: integrate::Dense<8>>(&mut self, step: &D) {
+impl integrate::StepObserver<11> for MeanA<'_> {
+    fn on_step<D: integrate::Dense<11>>(&mut self, step: &D) {
         for k in 0..10 {
             let t = step.t_start() + (step.t_end() - step.t_start()) * (k as f64 + 0.5) / 10.0;
             let c = self.model.inertial(t, &step.eval(t));
@@ -306,7 +345,19 @@ impl integrate::StepObserver<8> for MeanA<'_> {
 
 fn mean_semi_major_axis(model: &Model, cfg: &Config, y0: SphericalState, t_node: f64) -> f64 {
     let rtol = 1e-11;
-    let floors = SVector::<f64, 8>::from([1e3, 1e-3, 1e-3, 10.0, 1e-3, 1e-3, 1.0, 1e3]);
+    let floors = SVector::<f64, 11>::from([
+        1e3,
+        1e-3,
+        1e-3,
+        10.0,
+        1e-3,
+        1e-3,
+        1.0,
+        1e3,
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::INFINITY,
+    ]);
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let mut st = Stats::default();
     let to_node = integrate::dopri5(

@@ -89,7 +89,7 @@ fn mach_and_drag_are_those_of_the_air_relative_velocity() {
     assert!((along + rel.normalize()).norm() < 1e-12, "{along} {rel}");
     assert!((f_w.specific_force_enu.norm() - f_w.drag_n / mass).abs() < 1e-9);
     // And the model's own Mach of the state agrees.
-    let y = SphericalState::from([r, delta, lon, v, fpa, heading, mass, 0.0]);
+    let y = SphericalState::from([r, delta, lon, v, fpa, heading, mass, 0.0, 0.0, 0.0, 0.0]);
     assert!((windy.mach(&cfg, &y) - f_w.mach).abs() < 1e-12);
 }
 
@@ -212,4 +212,90 @@ fn bad_winds_are_refused_with_their_path() {
     let out = ascent_expecting(&["simulate", f.to_str().expect("p")], 2);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("line 3"), "{err}");
+}
+
+/// The Aerobee with the booster's and sustainer's finite weathercocking rate `k` (1/s).
+fn weathercocking(k: f64) -> problem::Problem {
+    let mut p = load("aerobee150a.json");
+    for s in &mut p.vehicle.stages {
+        s.thrust_direction.weathercock_rate_per_s = Some(k);
+    }
+    p
+}
+
+#[test]
+fn a_finite_weathercocking_rate_tends_to_the_zero_angle_limit() {
+    // In a head wind the axis lags the air-relative velocity by about (turn rate) / k, so the
+    // impact's distance from the zero-angle-of-attack impact falls like 1 / k.
+    let wind = || Some(constant(5.0, 90.0));
+    let mut p = load("aerobee150a.json");
+    p.environment.wind = wind();
+    let (_, _, limit) = impact(&p);
+    let miss = |k: f64| {
+        let mut p = weathercocking(k);
+        p.environment.wind = wind();
+        (impact(&p).2 - limit).abs()
+    };
+    let (m3, m30, m300) = (miss(3.0), miss(30.0), miss(300.0));
+    assert!(m3 > 1_000.0, "{m3}");
+    for (coarse, fine) in [(m3, m30), (m30, m300)] {
+        let ratio = coarse / fine;
+        assert!(ratio > 6.0 && ratio < 14.0, "{coarse} / {fine} = {ratio}");
+    }
+}
+
+#[test]
+fn a_slowly_weathercocking_axis_is_held_in_inertial_space() {
+    // At k = 1e-7 1/s the axis leaves the rail and keeps its inertial direction to 1e-5 rad over
+    // the powered flight (the rate times the flight time times sin(alpha)).
+    let p = weathercocking(1e-7);
+    let f = flight::fly(&p).expect("flies");
+    let axis = |name: &str| {
+        let e = f.event(name).unwrap_or_else(|| panic!("{name}"));
+        Vector3::new(
+            e.state[spherical::AXIS],
+            e.state[spherical::AXIS + 1],
+            e.state[spherical::AXIS + 2],
+        )
+    };
+    let (rail, burnout) = (axis("rail_exit"), axis("sustainer_burnout"));
+    assert!((rail.norm() - 1.0).abs() < 1e-9);
+    assert!(
+        (rail - burnout).norm() < 1e-5,
+        "{}",
+        (rail - burnout).norm()
+    );
+    // ... and the rail's direction is the launcher's at rail exit.
+    let e = f.event("rail_exit").expect("rail exit");
+    let launcher = f
+        .model
+        .horizon_inertial(e.time_s, e.state[spherical::LAT], e.state[spherical::LON])
+        .from_local(&frames::direction_enu(
+            e.state[spherical::FPA],
+            e.state[spherical::HEADING],
+        ));
+    assert!((rail - launcher).norm() < 1e-12);
+}
+
+#[test]
+fn a_crosswind_turns_a_finitely_weathercocking_rocket_less() {
+    // From the north the rocket turns north, into the wind, the less the slower it weathercocks.
+    let north = |p: &mut problem::Problem| p.environment.wind = Some(constant(3.0, 0.0));
+    let calm = impact(&load("aerobee150a.json")).0;
+    let mut p = load("aerobee150a.json");
+    north(&mut p);
+    let zero_alpha = impact(&p).0 - calm;
+    let mut p = weathercocking(3.0);
+    north(&mut p);
+    let finite = impact(&p).0 - impact(&weathercocking(3.0)).0;
+    assert!(finite > 0.0 && finite < zero_alpha, "{finite} {zero_alpha}");
+}
+
+#[test]
+fn without_a_finite_rate_the_axis_is_not_integrated() {
+    // The committed flights do not carry the axis: its components stay zero, out of the norm.
+    let f = flight::fly(&load("aerobee150a.json")).expect("flies");
+    for k in 0..3 {
+        assert_eq!(f.final_state[spherical::AXIS + k], 0.0);
+    }
 }

@@ -33,8 +33,14 @@ use super::trig::sin_cos;
 use crate::gravity::Gravity;
 use nalgebra::SVector;
 
-/// The spherical state: r (m), delta (rad), l (rad), v (m/s), phi (rad), A (rad), m (kg), s (m).
-pub type SphericalState = SVector<f64, 8>;
+/// The spherical state: r (m), delta (rad), l (rad), v (m/s), phi (rad), A (rad), m (kg), s (m),
+/// and the body axis as an inertial unit vector (x, y, z): integrated only for a stage that
+/// weathercocks at a finite rate (`thrust_direction.weathercock_rate_per_s`); otherwise carried
+/// unchanged and left out of the error norm.
+pub type SphericalState = SVector<f64, 11>;
+
+/// Components of the translational state (the body axis follows).
+pub const TRANSLATIONAL: usize = 8;
 
 /// Index of the geocentric radius.
 pub const R: usize = 0;
@@ -52,6 +58,8 @@ pub const HEADING: usize = 5;
 pub const MASS: usize = 6;
 /// Index of the path length.
 pub const PATH: usize = 7;
+/// Index of the body axis's first (inertial x) component; y and z follow.
+pub const AXIS: usize = 8;
 
 /// Below this speed off the rail, the flight direction is held (phi' = A' = 0), m/s.
 pub const MIN_TURNING_SPEED_M_S: f64 = 1e-3;
@@ -180,5 +188,8 @@ pub fn derivatives_with_trig(
         a_dot,
         -mass_flow_kg_s,
         v.max(0.0),
+        0.0,
+        0.0,
+        0.0,
     ])
 }

@@ -328,6 +328,9 @@ impl Model {
             state.heading_rad,
             mass,
             0.0,
+            0.0,
+            0.0,
+            0.0,
         ]);
         let origin = (
             state.latitude_rad,
@@ -446,8 +449,15 @@ impl Model {
         delta: f64,
         lon: f64,
         u_v: &Vector3<f64>,
+        body: Option<&Vector3<f64>>,
     ) -> Vector3<f64> {
         match self.pointing(cfg) {
+            Some(Pointing::Weathercock { .. }) if !cfg.on_rail => match body {
+                Some(a) => self
+                    .horizon_inertial(t, delta, lon)
+                    .to_local(&a.normalize()),
+                None => *u_v,
+            },
             Some(Pointing::Local {
                 pitch_rad,
                 heading_rad,
@@ -545,7 +555,9 @@ impl Model {
     pub fn axis_inertial(&self, cfg: &Config, t: f64, y: &SphericalState) -> Vector3<f64> {
         let (delta, lon) = (y[spherical::LAT], y[spherical::LON]);
         let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
-        let axis = self.axis_enu(cfg, t, delta, lon, &u_v);
+        let (u_air, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
+        let u = if cfg.on_rail { u_v } else { u_air };
+        let axis = self.axis_enu(cfg, t, delta, lon, &u, Self::body_axis(y).as_ref());
         self.horizon_inertial(t, delta, lon).from_local(&axis)
     }
 
@@ -592,7 +604,19 @@ impl Model {
         mass_kg: f64,
     ) -> Forces {
         let altitude = self.env.shape.altitude_m(r, delta);
-        self.forces_at_altitude(cfg, t, altitude, delta, lon, u_v, speed, mass_kg)
+        self.forces_at_altitude(cfg, t, altitude, delta, lon, u_v, speed, mass_kg, None)
+    }
+
+    /// The integrated body axis of state `y` (inertial; `None` when it is not integrated: all
+    /// zero).
+    #[inline]
+    pub fn body_axis(y: &SphericalState) -> Option<Vector3<f64>> {
+        let a = Vector3::new(
+            y[spherical::AXIS],
+            y[spherical::AXIS + 1],
+            y[spherical::AXIS + 2],
+        );
+        (a.norm_squared() > 0.0).then_some(a)
     }
 
     /// As [`Model::forces`], with the altitude given (the caller may have the latitude's cosine).
@@ -608,13 +632,21 @@ impl Model {
         u_v: &Vector3<f64>,
         speed: f64,
         mass_kg: f64,
+        body: Option<&Vector3<f64>>,
     ) -> Forces {
         // Drag and Mach act on the velocity relative to the air; off the rail, an axis along
         // the velocity lies along that one (zero angle of attack: weathercocking).
         let (u_air, air_speed) = self.air_relative(altitude, u_v, speed);
         let a = self.aerodynamics_and_thrust(cfg, t, altitude, air_speed);
         let (thrust, drag, mach, q, mdot) = (a.thrust_n, a.drag_n, a.mach, a.q_pa, a.mdot_kg_s);
-        let axis = self.axis_enu(cfg, t, delta, lon, if cfg.on_rail { u_v } else { &u_air });
+        let axis = self.axis_enu(
+            cfg,
+            t,
+            delta,
+            lon,
+            if cfg.on_rail { u_v } else { &u_air },
+            body,
+        );
         let f = (axis * thrust - u_air * drag) / mass_kg;
         Forces {
             specific_force_enu: f,
@@ -717,6 +749,11 @@ impl Model {
         let u_v = Vector3::new(cp * sa, cp * ca, sp);
         let v = y[spherical::SPEED];
         let altitude = y[spherical::R] - self.env.shape.radius_from_cos_m(trig.lat.1, trig.lat.0);
+        let weathercock = match self.pointing(cfg) {
+            Some(&Pointing::Weathercock { rate_per_s }) => Some(rate_per_s),
+            _ => None,
+        };
+        let body = weathercock.and_then(|_| Self::body_axis(y));
         let mut forces = self.forces_at_altitude(
             cfg,
             t,
@@ -726,6 +763,7 @@ impl Model {
             &u_v,
             v,
             y[spherical::MASS],
+            body.as_ref(),
         );
         let f = forces.specific_force_enu;
         let held = cfg.on_rail || cfg.rising;
@@ -753,6 +791,18 @@ impl Model {
             forces.mass_flow_kg_s,
             held,
         );
+        if let (Some(k), Some(a), false) = (weathercock, body, held) {
+            // The axis turns toward the air-relative velocity: d(axis)/dt = k (u - (u . a) a).
+            let (u_air, _) = self.air_relative(altitude, &u_v, v);
+            let u = self
+                .horizon_inertial(t, y[spherical::LAT], y[spherical::LON])
+                .from_local(&u_air);
+            let a = a.normalize();
+            let da = (u - a * u.dot(&a)) * k;
+            dy[spherical::AXIS] = da.x;
+            dy[spherical::AXIS + 1] = da.y;
+            dy[spherical::AXIS + 2] = da.z;
+        }
         if matches!(cfg.steer, Steer::Pitching { .. }) {
             // A gravity turn's pitch-over keeps its plane: yaw control trims the sideways drift
             // (the heading of a near-vertical velocity is singular; see Pointing::GravityTurn).

@@ -298,7 +298,7 @@ fn brent_max(f: &dyn Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
 
 impl SegmentObserver<'_> {
     /// The rows of `trajectory.csv` on the output grid inside `step`, when recording.
-    fn sample_rows<D: Dense<8>>(&mut self, step: &D) {
+    fn sample_rows<D: Dense<11>>(&mut self, step: &D) {
         let (t0, t1) = (step.t_start(), step.t_end());
         if self.tracker.record {
             loop {
@@ -317,8 +317,8 @@ impl SegmentObserver<'_> {
     }
 }
 
-impl StepObserver<8> for SegmentObserver<'_> {
-    fn on_step<D: Dense<8>>(&mut self, step: &D) {
+impl StepObserver<11> for SegmentObserver<'_> {
+    fn on_step<D: Dense<11>>(&mut self, step: &D) {
         let (t0, t1) = (step.t_start(), step.t_end());
         let tm = 0.5 * (t0 + t1);
         let eval = |t: f64| self.model.loads(self.cfg, t, &step.eval(t));

@@ -95,7 +95,7 @@ pub struct Run<'m> {
     t_max: f64,
     tracker: Tracker,
     stats: Stats,
-    settings: Settings<8>,
+    settings: Settings<11>,
     last_step: f64,
     /// The corner (an atmosphere layer or a Cd-table point) the last phase ended on, whether it
     /// was crossed upward, and the Cd table in use then.
@@ -124,9 +124,19 @@ impl<'m> Run<'m> {
         // times tighter heading north than east); the flight-path angle relative to itself with a
         // 1 mrad floor (tight near the horizontal, where the altitude is most sensitive to it);
         // speed, mass and path relative with floors of 10 m/s, 1 kg and 1 km.
-        let floors = SVector::<f64, 8>::from([1.0e3, 1.0, 1.0, 10.0, 1e-3, 1.0, 1.0, 1.0e3]);
-        let relative = SVector::<f64, 8>::from([1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0]);
-        let mut offset = SVector::<f64, 8>::zeros();
+        // The body axis, a unit vector, absolutely to rtol; not measured (infinite floor) when no
+        // stage weathercocks at a finite rate.
+        let axis_floor = if model.vehicle.weathercocks() {
+            1.0
+        } else {
+            f64::INFINITY
+        };
+        let floors = SVector::<f64, 11>::from([
+            1.0e3, 1.0, 1.0, 10.0, 1e-3, 1.0, 1.0, 1.0e3, axis_floor, axis_floor, axis_floor,
+        ]);
+        let relative =
+            SVector::<f64, 11>::from([1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+        let mut offset = SVector::<f64, 11>::zeros();
         offset[spherical::R] = crate::earth::EQUATORIAL_RADIUS_M;
         let settings = Settings {
             rtol,
@@ -192,6 +202,9 @@ impl<'m> Run<'m> {
                 y0[spherical::HEADING],
             ));
         run.enter_stage(launcher);
+        if model.vehicle.weathercocks() {
+            run.set_axis(launcher);
+        }
         let launched = problem.launch.is_some();
         run.record(if launched { "liftoff" } else { "start" });
         if !launched {
@@ -275,6 +288,25 @@ impl<'m> Run<'m> {
         };
         self.cfg.law = 0;
         self.start_law();
+        self.seed_weathercock(inherited);
+    }
+
+    /// Set the integrated body axis (inertial unit vector).
+    fn set_axis(&mut self, axis: Vector3<f64>) {
+        let a = axis.normalize();
+        self.y[spherical::AXIS] = a.x;
+        self.y[spherical::AXIS + 1] = a.y;
+        self.y[spherical::AXIS + 2] = a.z;
+    }
+
+    /// A law that weathercocks at a finite rate starts from `axis`, the body axis until now.
+    fn seed_weathercock(&mut self, axis: Vector3<f64>) {
+        if matches!(
+            self.model.pointing(&self.cfg),
+            Some(Pointing::Weathercock { .. })
+        ) {
+            self.set_axis(axis);
+        }
     }
 
     /// The lowest stage's law `cfg.law` takes over now: its time starts, its state is set and
@@ -391,8 +423,10 @@ impl<'m> Run<'m> {
             Action::Kick(s) => self.kick(s, false),
             Action::Steer(s, k) => {
                 if s == self.cfg.lowest {
+                    let before = self.model.axis_inertial(&self.cfg, self.t, &self.y);
                     self.cfg.law = k;
                     self.start_law();
+                    self.seed_weathercock(before);
                     self.record(&format!("{}_steering_{k}", v.stages[s].name));
                 }
             }
@@ -730,7 +764,7 @@ impl<'m> Run<'m> {
             .iter()
             .map(|k| self.event_function(*k, &cfg, &latest))
             .collect();
-        let events: Vec<Event<'_, 8>> = kinds
+        let events: Vec<Event<'_, 11>> = kinds
             .iter()
             .zip(&functions)
             .map(|(k, g)| Event {
@@ -798,7 +832,10 @@ impl<'m> Run<'m> {
     pub fn on_event(&mut self, event: StateEvent) -> Option<FlightStatus> {
         match event {
             StateEvent::RailExit => {
+                // The body leaves the rail along it.
+                let rail = self.model.axis_inertial(&self.cfg, self.t, &self.y);
                 self.cfg.on_rail = false;
+                self.seed_weathercock(rail);
                 self.record("rail_exit");
                 if self.kick_due {
                     self.apply_kick();

@@ -7,6 +7,8 @@
 //! §II.6 (the continuous extension of order 4, `contd5` of dopri5.f).
 //!
 //! Error norm: err = sqrt(mean((e_i / (atol_i + rtol w_i max(|y0_i - o_i|, |y1_i - o_i|)))^2)),
+//! over the components whose atol is finite (an infinite atol marks a component the caller does
+//! not use: it is carried, not measured),
 //! with per-component offsets o_i and relative weights w_i (see [`super::Settings`]); a step is
 //! accepted when err <= 1.
 
@@ -101,13 +103,15 @@ fn error_norm<const N: usize>(
     s: &Settings<N>,
 ) -> f64 {
     let mut sum = 0.0;
-    for i in 0..N {
+    let mut n = 0usize;
+    for i in (0..N).filter(|&i| s.atol[i].is_finite()) {
         let o = s.offset[i];
         let sk = s.atol[i] + s.rtol * s.relative[i] * (y0[i] - o).abs().max((y1[i] - o).abs());
         let q = err[i] / sk;
         sum += q * q;
+        n += 1;
     }
-    (sum / N as f64).sqrt()
+    (sum / n.max(1) as f64).sqrt()
 }
 
 /// Hairer's initial step (HNW I §II.4, `hinit`), order 5.
@@ -126,7 +130,7 @@ where
     let scale = |i: usize| s.atol[i] + s.rtol * s.relative[i] * (y0[i] - s.offset[i]).abs();
     let mut dnf = 0.0;
     let mut dny = 0.0;
-    for i in 0..N {
+    for i in (0..N).filter(|&i| s.atol[i].is_finite()) {
         dnf += (f0[i] / scale(i)).powi(2);
         dny += (y0[i] / scale(i)).powi(2);
     }
@@ -140,7 +144,7 @@ where
     let f1 = f(t0 + h * dir, &y1);
     stats.rhs_evaluations += 1;
     let mut der2 = 0.0;
-    for i in 0..N {
+    for i in (0..N).filter(|&i| s.atol[i].is_finite()) {
         der2 += ((f1[i] - f0[i]) / scale(i)).powi(2);
     }
     let der2 = der2.sqrt() / h;

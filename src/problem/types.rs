@@ -456,6 +456,11 @@ pub struct ThrustDirection {
     /// lowest); before, the stage keeps the axis of the stack it separated from.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub capture: Option<Trigger>,
+    /// Mode `velocity`: a finite weathercocking rate, 1/s. The body axis turns toward the
+    /// air-relative velocity at this rate times the sine of the angle between them, and is
+    /// otherwise held in inertial space (default: none, the zero-angle-of-attack limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub weathercock_rate_per_s: Option<f64>,
     /// Mode `gravity_turn`: when the pitch-over starts, s after the stage's start (lift-off for
     /// the first stage).
     #[serde(default)]
@@ -516,6 +521,7 @@ impl Default for ThrustDirection {
             mu_deg: 0.0,
             frame: AttitudeFrame::default(),
             capture: None,
+            weathercock_rate_per_s: None,
             kick_time_s: 0.0,
             kick_deg: 0.0,
             kick_rate_deg_s: 1.0,

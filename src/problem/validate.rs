@@ -639,6 +639,17 @@ fn steering_phases(c: &mut Checker, sp: &str, s: &Stage, events: &BTreeSet<Strin
 fn steering(c: &mut Checker, tp: &str, td: &super::ThrustDirection) {
     use super::TangentFrame;
     let mode = td.mode;
+    match (td.weathercock_rate_per_s, mode) {
+        (Some(k), ThrustMode::Velocity) => {
+            c.positive(&format!("{tp}.weathercock_rate_per_s"), k, 1e3, "1/s");
+        }
+        (Some(_), _) => c.push(
+            &format!("{tp}.weathercock_rate_per_s"),
+            format!("a rate with mode {}", spelt(&mode)),
+            "allowed: with mode \"velocity\" only",
+        ),
+        (None, _) => {}
+    }
     if mode == ThrustMode::GravityTurn {
         c.range(&format!("{tp}.kick_time_s"), td.kick_time_s, 0.0, 1e5, "s");
         c.range(&format!("{tp}.kick_deg"), td.kick_deg, 0.0, 90.0, "deg");
