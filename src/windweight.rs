@@ -1,6 +1,9 @@
 //! Wind weighting of an unguided rocket (the Lewis method, range practice): the launcher
 //! elevation and azimuth that bring the vehicle, flying through a measured wind, to the impact
-//! point it has in still air.
+//! point it has in still air, or, for an orbital problem, to the still-air insertion orbit's
+//! perigee altitude and inclination (of date). The "miss" is then the 2-vector (perigee
+//! altitude error, inclination error times the perigee radius), both in metres, and every step
+//! below applies to it unchanged; the layer weighting takes the perigee's sensitivity.
 //!
 //! 1. The nominal flight in still air: the target impact point.
 //! 2. The unit-wind effect: the impact's displacement for a constant 1 m/s wind toward
@@ -47,7 +50,8 @@ pub struct Layer {
     pub bottom_m: f64,
     /// Top, m.
     pub top_m: f64,
-    /// Range displacement for 1 m/s toward downrange in the layer alone, m.
+    /// Range displacement (impact) or perigee change (orbit) for 1 m/s toward downrange in the
+    /// layer alone, m.
     pub range_effect_m: f64,
     /// Its share of the sum.
     pub weight: f64,
@@ -59,18 +63,48 @@ pub struct Layer {
     pub wind_north_m_s: f64,
 }
 
+/// What the weighting brings the vehicle back to.
+#[derive(Debug, Clone, Copy)]
+enum Target {
+    /// The still-air impact point: geodetic latitude and longitude, deg.
+    Impact(f64, f64),
+    /// The still-air insertion orbit.
+    Orbit {
+        /// Perigee altitude above the equatorial radius, m.
+        perigee_m: f64,
+        /// Inclination of date, deg.
+        inclination_deg: f64,
+        /// Perigee radius, m (the inclination error's lever arm).
+        radius_m: f64,
+    },
+}
+
 /// The whole result.
 #[derive(Debug, Clone, Serialize)]
 pub struct Weighting {
+    /// `impact`: to the still-air impact point; `orbit`: to the still-air insertion orbit's
+    /// perigee altitude and inclination of date.
+    pub target: &'static str,
+    /// The miss's two components: (east, north) m of the impact point, or (perigee altitude
+    /// error, inclination error times the perigee radius) m.
+    pub miss_components: &'static str,
     /// The elevation and azimuth as given, deg.
     pub nominal_elevation_deg: f64,
     /// Azimuth as given.
     pub nominal_azimuth_deg: f64,
-    /// Still-air impact point: geodetic latitude, deg.
-    pub target_geodetic_latitude_deg: f64,
-    /// Still-air impact point: longitude, deg.
-    pub target_longitude_deg: f64,
-    /// Impact displacement (east, north), m, per m/s of constant wind toward downrange.
+    /// Still-air impact point: geodetic latitude, deg (impact only).
+    pub target_geodetic_latitude_deg: Option<f64>,
+    /// Still-air impact point: longitude, deg (impact only).
+    pub target_longitude_deg: Option<f64>,
+    /// Still-air insertion perigee altitude, m (orbit only).
+    pub target_perigee_altitude_m: Option<f64>,
+    /// Still-air insertion inclination of date, deg (orbit only).
+    pub target_inclination_deg: Option<f64>,
+    /// Still-air insertion apogee altitude, m (orbit only; not controlled).
+    pub target_apogee_altitude_m: Option<f64>,
+    /// Insertion apogee altitude of the corrected flight through the wind, m (orbit only).
+    pub corrected_apogee_altitude_m: Option<f64>,
+    /// Miss (east, north), m, per m/s of constant wind toward downrange.
     pub unit_wind_downrange_m: [f64; 2],
     /// Per m/s toward the right of the azimuth.
     pub unit_wind_crossrange_m: [f64; 2],
@@ -118,30 +152,79 @@ fn from_of(toward_deg: f64) -> f64 {
 struct Setup<'a> {
     problem: &'a Problem,
     launch_altitude_m: f64,
-    target: (f64, f64),
+    target: Target,
 }
 
 impl Setup<'_> {
-    /// The impact point of the problem flown at (`e`, `a`) through `wind`, (east, north) m from
-    /// the target.
-    fn miss(&self, e: f64, a: f64, wind: Option<Wind>) -> Result<[f64; 2], String> {
+    /// The problem flown at (`e`, `a`) through `wind`.
+    fn flight(&self, e: f64, a: f64, wind: Option<Wind>) -> Result<Flight, String> {
         let mut p = self.problem.clone();
         if let Some(l) = p.launch.as_mut() {
             l.elevation_deg = e;
             l.azimuth_deg = a;
         }
         p.environment.wind = wind;
-        let f = fly(&p)?;
-        let (lat, lon) = impact(&f)?;
-        let d = east_north(&[(lat, lon)], self.target.0, self.target.1)[0];
-        Ok([d.0, d.1])
+        fly(&p)
     }
+
+    /// The miss of the problem flown at (`e`, `a`) through `wind` from the target, m.
+    fn miss(&self, e: f64, a: f64, wind: Option<Wind>) -> Result<[f64; 2], String> {
+        let f = self.flight(e, a, wind)?;
+        match self.target {
+            Target::Impact(lat0, lon0) => {
+                let (lat, lon) = impact(&f)?;
+                let d = east_north(&[(lat, lon)], lat0, lon0)[0];
+                Ok([d.0, d.1])
+            }
+            Target::Orbit {
+                perigee_m,
+                inclination_deg,
+                radius_m,
+            } => {
+                let (hp, inc, _) = insertion(&f)?;
+                Ok([
+                    hp - perigee_m,
+                    (inc - inclination_deg).to_radians() * radius_m,
+                ])
+            }
+        }
+    }
+
+    /// A miss's component along downrange (impact) or its perigee part (orbit), m.
+    fn along(&self, d: [f64; 2], azimuth_deg: f64) -> f64 {
+        match self.target {
+            Target::Impact(..) => {
+                let (sa, ca) = azimuth_deg.to_radians().sin_cos();
+                d[0] * sa + d[1] * ca
+            }
+            Target::Orbit { .. } => d[0],
+        }
+    }
+}
+
+/// The insertion orbit of a flight: perigee altitude (m, above the equatorial radius),
+/// inclination of date (deg) and apogee altitude (m).
+fn insertion(f: &Flight) -> Result<(f64, f64, f64), String> {
+    let e = f.event("insertion").ok_or_else(|| {
+        format!(
+            "the flight does not reach insertion ({})",
+            f.status.as_str()
+        )
+    })?;
+    let el = f.model.elements_of_date(e.time_s, &e.state);
+    let r = f.model.env.gravity.radius_m;
+    Ok((
+        el.perigee_radius_m() - r,
+        el.inclination_rad.to_degrees(),
+        el.apogee_radius_m() - r,
+    ))
 }
 
 fn fly(p: &Problem) -> Result<Flight, String> {
     let options = FlyOptions {
         record: false,
         drops: false,
+        coast: false,
         ..Default::default()
     };
     flight::fly_with(p, &options).map_err(|e| e.to_string())
@@ -183,10 +266,7 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     let mut still = problem.clone();
     still.environment.wind = None;
     let f0 = fly(&still)?;
-    if f0.event("insertion").is_some() {
-        return Err("an orbital problem: wind weighting to the insertion orbit is not built yet (only to an impact point)".into());
-    }
-    let target = impact(&f0)?;
+    let target = target_of(&f0)?;
     let s = Setup {
         problem: &still,
         launch_altitude_m: launch.altitude_m,
@@ -223,11 +303,22 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     let linear = s.miss(el, al, wind.clone())?;
     // 7. Refinement through the measured wind.
     let (e, a, miss, steps) = refine(&s, (el, al), linear, &wind, limits)?;
+    let (kind, components, impact_point, orbit) = describe(target, &f0)?;
+    let corrected_apogee = match orbit {
+        Some(_) => Some(insertion(&s.flight(e, a, wind.clone())?)?.2),
+        None => None,
+    };
     let mut out = Weighting {
+        target: kind,
+        miss_components: components,
         nominal_elevation_deg: e0,
         nominal_azimuth_deg: a0,
-        target_geodetic_latitude_deg: target.0,
-        target_longitude_deg: target.1,
+        target_geodetic_latitude_deg: impact_point.map(|p| p.0),
+        target_longitude_deg: impact_point.map(|p| p.1),
+        target_perigee_altitude_m: orbit.map(|o| o.0),
+        target_inclination_deg: orbit.map(|o| o.1),
+        target_apogee_altitude_m: orbit.map(|o| o.2),
+        corrected_apogee_altitude_m: corrected_apogee,
         unit_wind_downrange_m: d_range,
         unit_wind_crossrange_m: d_cross,
         tilt_per_elevation_deg_m: t_e,
@@ -250,6 +341,54 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     };
     judge(&mut out, limits);
     Ok(out)
+}
+
+/// The still-air flight's impact point, or its insertion orbit when it reaches one.
+fn target_of(f0: &Flight) -> Result<Target, String> {
+    Ok(match f0.event("insertion") {
+        Some(_) => {
+            let (perigee_m, inclination_deg, _) = insertion(f0)?;
+            Target::Orbit {
+                perigee_m,
+                inclination_deg,
+                radius_m: f0.model.env.gravity.radius_m + perigee_m,
+            }
+        }
+        None => {
+            let (lat, lon) = impact(f0)?;
+            Target::Impact(lat, lon)
+        }
+    })
+}
+
+/// What the target is, in the result's words: its kind, the miss's components, the impact
+/// point, or the orbit's perigee altitude, inclination and apogee altitude.
+#[allow(clippy::type_complexity)]
+fn describe(
+    target: Target,
+    f0: &Flight,
+) -> Result<
+    (
+        &'static str,
+        &'static str,
+        Option<(f64, f64)>,
+        Option<(f64, f64, f64)>,
+    ),
+    String,
+> {
+    Ok(match target {
+        Target::Impact(lat, lon) => ("impact", "east, north (m)", Some((lat, lon)), None),
+        Target::Orbit {
+            perigee_m,
+            inclination_deg,
+            ..
+        } => (
+            "orbit",
+            "perigee altitude error (m), inclination error times the perigee radius (m)",
+            None,
+            Some((perigee_m, inclination_deg, insertion(f0)?.2)),
+        ),
+    })
 }
 
 /// Go or no-go: within the launcher's limits and the tolerance.
@@ -284,7 +423,6 @@ fn layer_effects(s: &Setup, e0: f64, a0: f64, measured: &Wind) -> Result<Vec<Lay
     let profile = measured
         .profile()
         .ok_or("the measured wind is calm or incomplete")?;
-    let (sa, ca) = a0.to_radians().sin_cos();
     let h0 = s.launch_altitude_m;
     let mut out = Vec::new();
     for w in LAYERS_M.windows(2) {
@@ -294,7 +432,7 @@ fn layer_effects(s: &Setup, e0: f64, a0: f64, measured: &Wind) -> Result<Vec<Lay
         let alt = vec![lo - ramp, lo + ramp, hi - ramp, hi + ramp];
         let wind = Wind::table(alt, vec![0.0, 1.0, 1.0, 0.0], vec![from_of(a0); 4]);
         let d = s.miss(e0, a0, Some(wind))?;
-        let range = d[0] * sa + d[1] * ca;
+        let range = s.along(d, a0);
         let n = 20;
         let (mut me, mut mn) = (0.0, 0.0);
         for k in 0..n {

@@ -130,3 +130,39 @@ fn chance_constraints_without_dispersions_or_with_equality_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_joint_probability_of_one_requirement_is_its_percentile() {
+    // With a single requirement, "at least 90 % of the flights meet it" is the 10th percentile
+    // of its scaled margin at least 0, and the Harrell-Davis estimate is equivariant: the same
+    // optimum as the percentile constraint, to the optimiser's tolerance.
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = problem(dir.path());
+    let mut v = read_json(&file);
+    v["optimise"]["constraints"] = serde_json::json!([
+        {"quantity": "montecarlo.requirements_met", "op": ">=", "value": 0.9, "samples": 60}
+    ]);
+    let joint = dir.path().join("joint.json");
+    std::fs::write(&joint, serde_json::to_string_pretty(&v).expect("s")).expect("w");
+    let run = |f: &std::path::Path, name: &str| {
+        let out = dir.path().join(name);
+        ascent_expecting(
+            &[
+                "optimise",
+                f.to_str().expect("p"),
+                "--out",
+                out.to_str().expect("p"),
+            ],
+            0,
+        );
+        read_json(&out.join("optimum.json"))
+    };
+    let (a, b) = (run(&file, "percentile"), run(&joint, "joint"));
+    assert_eq!(b["status"], "converged", "{}", b["reason"]);
+    let e = |o: &serde_json::Value| o["objective"]["value"].as_f64().expect("e");
+    assert!((e(&a) - e(&b)).abs() < 1e-4, "{} vs {}", e(&a), e(&b));
+    // Its reported value is the share of the 60 samples that meet the requirement.
+    let share = b["constraints"][0]["value"].as_f64().expect("share");
+    assert!((0.85..=0.95).contains(&share), "{share}");
+    assert!((share * 60.0 - (share * 60.0).round()).abs() < 1e-9);
+}

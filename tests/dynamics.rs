@@ -28,15 +28,10 @@ fn settings<const N: usize>(rtol: f64, atol: SVector<f64, N>) -> Settings<N> {
     }
 }
 
-fn fly_both(
-    model: &Model,
-    cfg: &Config,
-    y0: SphericalState,
-    t0: f64,
-    t1: f64,
-) -> (Vector3<f64>, Vector3<f64>) {
-    let rtol = 1e-12;
-    let floors = SVector::<f64, 11>::from([
+/// Absolute floors of the spherical state's components (the body axis is not integrated here:
+/// infinite floors leave it out of the error norm).
+fn floors() -> SVector<f64, 11> {
+    SVector::<f64, 11>::from([
         1e3,
         1e-3,
         1e-3,
@@ -48,7 +43,18 @@ fn fly_both(
         f64::INFINITY,
         f64::INFINITY,
         f64::INFINITY,
-    ]);
+    ])
+}
+
+fn fly_both(
+    model: &Model,
+    cfg: &Config,
+    y0: SphericalState,
+    t0: f64,
+    t1: f64,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let rtol = 1e-12;
+    let floors = floors();
     let mut st = Stats::default();
     let f_s = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let s = integrate::dopri5(
@@ -183,19 +189,7 @@ fn energy_and_polar_angular_momentum_are_conserved_over_ten_orbits() {
     let p = load("orbit_leo.json");
     let (model, cfg, y0) = Model::new(&p).expect("model");
     let rtol = 1e-12;
-    let floors = SVector::<f64, 11>::from([
-        1e3,
-        1e-3,
-        1e-3,
-        10.0,
-        1e-3,
-        1e-3,
-        1.0,
-        1e3,
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::INFINITY,
-    ]);
+    let floors = floors();
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(&cfg, t, y).0;
     let mut st = Stats::default();
     let out = integrate::dopri5(
@@ -231,19 +225,7 @@ fn node_crossings(
     t_end: f64,
 ) -> Vec<(f64, f64, f64)> {
     let rtol = 1e-11;
-    let floors = SVector::<f64, 11>::from([
-        1e3,
-        1e-3,
-        1e-3,
-        10.0,
-        1e-3,
-        1e-3,
-        1.0,
-        1e3,
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::INFINITY,
-    ]);
+    let floors = floors();
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let z = |t: f64, y: &SphericalState| model.inertial(t, y).position_m.z;
     let ev = [Event {
@@ -345,19 +327,7 @@ impl integrate::StepObserver<11> for MeanA<'_> {
 
 fn mean_semi_major_axis(model: &Model, cfg: &Config, y0: SphericalState, t_node: f64) -> f64 {
     let rtol = 1e-11;
-    let floors = SVector::<f64, 11>::from([
-        1e3,
-        1e-3,
-        1e-3,
-        10.0,
-        1e-3,
-        1e-3,
-        1.0,
-        1e3,
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::INFINITY,
-    ]);
+    let floors = floors();
     let f = |t: f64, y: &SphericalState| model.spherical_rhs(cfg, t, y).0;
     let mut st = Stats::default();
     let to_node = integrate::dopri5(

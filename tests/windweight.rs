@@ -135,3 +135,128 @@ fn settings_beyond_the_launcher_are_refused() {
         w.reason
     );
 }
+
+/// The committed leo_cubesat optimum: an unguided orbital launcher.
+fn leo_optimum() -> problem::Problem {
+    problem::load(
+        Path::new("results/leo_cubesat/optimise/problem_optimised.json"),
+        &[],
+    )
+    .expect("loads")
+    .0
+}
+
+/// The insertion perigee altitude (m) and inclination of date (deg) of `p` flown at (`e`, `a`)
+/// through `wind`, from the summary's own elements (not the weighting's).
+fn insertion(p: &problem::Problem, e: f64, a: f64, wind: Option<Wind>) -> (f64, f64, f64) {
+    let mut p = p.clone();
+    let l = p.launch.as_mut().expect("launch");
+    l.elevation_deg = e;
+    l.azimuth_deg = a;
+    p.environment.wind = wind;
+    let f = ascent::flight::fly(&p).expect("flies");
+    let s = ascent::flight::summary::summarise("o", &f, "");
+    let o = s.insertion.expect("insertion").orbit_of_date;
+    (
+        o.perigee_altitude_m,
+        o.inclination_deg,
+        o.apogee_altitude_m.expect("bound"),
+    )
+}
+
+const ORBIT_LIMITS: Limits = Limits {
+    elevation_deg: (55.0, 85.0),
+    azimuth_deg: (60.0, 130.0),
+    tolerance_m: 50.0,
+};
+
+#[test]
+fn an_orbital_launcher_is_brought_back_to_its_still_air_orbit() {
+    let p = leo_optimum();
+    let l = p.launch.clone().expect("launch");
+    // A westerly sounding, 3 to 30 m/s.
+    let wind = profile(
+        vec![3.0, 8.0, 15.0, 30.0, 20.0],
+        vec![250.0, 260.0, 265.0, 270.0, 270.0],
+        vec![0.0, 1_000.0, 5_000.0, 12_000.0, 30_000.0],
+    );
+    let w = windweight::weight(&p, &wind, ORBIT_LIMITS).expect("weights");
+    assert_eq!(w.target, "orbit");
+    assert!(w.go, "{:?}", w.reason);
+    let (hp0, i0, _) = insertion(&p, l.elevation_deg, l.azimuth_deg, None);
+    let (hp1, i1, _) = insertion(&p, l.elevation_deg, l.azimuth_deg, Some(wind.clone()));
+    let (hp2, i2, ha2) = insertion(&p, w.elevation_deg, w.azimuth_deg, Some(wind));
+    // Uncorrected, the wind moves the orbit far (tens of km of perigee).
+    assert!((hp1 - hp0).abs() > 10_000.0, "{hp1} vs {hp0}");
+    // Corrected, perigee and inclination are back within the tolerance (inclination as its
+    // cross-track metres at perigee), and well inside 10 % of the uncorrected miss.
+    let r = 6_378_137.0 + hp0;
+    let miss = |hp: f64, i: f64| (hp - hp0).hypot((i - i0).to_radians() * r);
+    assert!(miss(hp2, i2) < 50.0, "{} m", miss(hp2, i2));
+    assert!(miss(hp2, i2) < 0.1 * miss(hp1, i1));
+    assert!((w.residual_miss_m - miss(hp2, i2)).abs() < 1.0);
+    // The apogee is not controlled; it is reported.
+    assert!((w.corrected_apogee_altitude_m.expect("apogee") - ha2).abs() < 1.0);
+}
+
+#[test]
+fn in_still_air_an_orbital_launcher_needs_no_correction() {
+    let p = leo_optimum();
+    let l = p.launch.clone().expect("launch");
+    let calm = profile(vec![1e-6, 1e-6], vec![270.0, 270.0], vec![0.0, 30_000.0]);
+    let w = windweight::weight(&p, &calm, ORBIT_LIMITS).expect("weights");
+    assert!((w.elevation_deg - l.elevation_deg).abs() < 1e-4);
+    assert!((w.azimuth_deg - l.azimuth_deg).abs() < 1e-4);
+    assert!(w.uncorrected_miss_m < 1.0 && w.go);
+}
+
+#[test]
+fn an_orbital_correction_beyond_the_launcher_is_refused() {
+    // The committed launcher limits (70 to 85 deg) cannot take the example sounding.
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("w");
+    let o = ascent(&[
+        "windweight",
+        "results/leo_cubesat/optimise/problem_optimised.json",
+        "--wind",
+        "problems/winds/example_sounding.csv",
+        "--out",
+        out.to_str().expect("p"),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let s = read_json(&out.join("settings.json"));
+    assert_eq!(s["target"], "orbit");
+    assert_eq!(s["go"], false);
+    let reason = s["reason"].as_str().expect("reason");
+    assert!(
+        reason.contains("outside the launcher's 70 to 85 deg"),
+        "{reason}"
+    );
+}
+
+#[test]
+fn for_an_orbital_launcher_the_linear_correction_is_near_the_refined_one() {
+    // The correction grows like the wind, and the linear method's settings stay within 10 % of
+    // it. (They are off by a fixed 7.8 %, not a share that falls with the wind: its unit-wind
+    // and tilt effects are differences of 1 m/s and 0.5 deg, over which this launcher's orbit
+    // is already curved; the refinement removes it.)
+    let p = leo_optimum();
+    let l = p.launch.clone().expect("launch");
+    let gap = |speed: f64| {
+        let wind = profile(vec![speed, speed], vec![270.0, 270.0], vec![0.0, 40_000.0]);
+        let w = windweight::weight(&p, &wind, ORBIT_LIMITS).expect("weights");
+        let correction = (w.elevation_deg - l.elevation_deg).hypot(w.azimuth_deg - l.azimuth_deg);
+        let gap =
+            (w.linear_elevation_deg - w.elevation_deg).hypot(w.linear_azimuth_deg - w.azimuth_deg);
+        (gap, correction)
+    };
+    let (g1, c1) = gap(0.25);
+    let (g2, c2) = gap(0.5);
+    assert!(g1 < 0.1 * c1 && g2 < 0.1 * c2, "{g1} vs {c1}, {g2} vs {c2}");
+    assert!((c2 / c1 - 2.0).abs() < 0.05, "{c1} {c2}");
+}

@@ -68,6 +68,10 @@ pub struct DesignProblem {
     stop: Option<&'static AtomicBool>,
 }
 
+/// The quantity of a joint probability constraint: the share of dispersed flights that meet every
+/// `montecarlo.requirements` entry.
+pub const REQUIREMENTS_MET: &str = "montecarlo.requirements_met";
+
 /// The dispersed flights chance constraints are taken over: the same samples for every design.
 struct Chance {
     /// Trees with the variables and the dispersed numbers written in.
@@ -80,8 +84,12 @@ struct Chance {
     dispersion: Vec<Option<Dispersion>>,
     /// Offsets of each sample, per written path (0 where not dispersed).
     offsets: Vec<Vec<f64>>,
-    /// The percentile constraints: (constraint index, percentile, samples).
+    /// The percentile constraints: (constraint index, percentile, samples). A joint
+    /// probability constraint (`montecarlo.requirements_met >= p`) is the (1 - p) quantile of
+    /// the requirements' smallest scaled margin, which must be at least 0.
     constraints: Vec<(usize, f64, usize)>,
+    /// The requirements a joint probability constraint counts (empty without one).
+    requirements: Vec<Constraint>,
 }
 
 /// Whether a quantity is an angle defined modulo 360 deg (orbital node, argument of perigee,
@@ -147,7 +155,7 @@ fn quantity_exists(summary: &Value, problem: &Value, name: &str) -> bool {
             ),
         }
     };
-    pointer(summary, name) || pointer(problem, name) || unreached()
+    name == REQUIREMENTS_MET || pointer(summary, name) || pointer(problem, name) || unreached()
 }
 
 impl DesignProblem {
@@ -207,7 +215,15 @@ impl DesignProblem {
         let coast = match &goal {
             Goal::Quantity { name, .. } => needs_coast(name),
             Goal::Fit(terms) => terms.iter().any(|(q, _, _)| needs_coast(q)),
-        } || spec.constraints.iter().any(|c| needs_coast(&c.quantity));
+        } || spec.constraints.iter().any(|c| needs_coast(&c.quantity))
+            || (spec
+                .constraints
+                .iter()
+                .any(|c| c.quantity == REQUIREMENTS_MET)
+                && typed
+                    .montecarlo
+                    .as_ref()
+                    .is_some_and(|m| m.requirements.iter().any(|r| needs_coast(&r.quantity))));
         let paths: Vec<String> = spec.variables.iter().map(|v| v.path.clone()).collect();
         let variants = Variants::new(&base, &paths);
         let chance = Chance::new(&base, &typed, spec, &paths);
@@ -391,6 +407,12 @@ impl DesignProblem {
         let mut values = Vec::with_capacity(self.constraints.len());
         let mut scaled = Vec::with_capacity(self.constraints.len());
         for (c, s) in self.constraints.iter().zip(&self.scales) {
+            if c.quantity == REQUIREMENTS_MET {
+                // Its value is the dispersed flights' (apply_chance); none from one flight.
+                values.push(f64::NAN);
+                scaled.push(f64::NAN);
+                continue;
+            }
             let q = near(&c.quantity, read(&c.quantity)?, c.value);
             values.push(q);
             scaled.push(match c.op {
@@ -478,6 +500,10 @@ impl DesignProblem {
         }
         for (k, &(ci, pct, count)) in ch.constraints.iter().enumerate() {
             let c = &self.constraints[ci];
+            if c.quantity == REQUIREMENTS_MET {
+                self.apply_joint(ch, &flown, (ci, pct, count), m);
+                continue;
+            }
             let mut q: Vec<f64> = flown
                 .iter()
                 .take(count)
@@ -507,6 +533,46 @@ impl DesignProblem {
         Ok(())
     }
 
+    /// A joint probability constraint from the dispersed flights: its value is the share of
+    /// them meeting every requirement; its residual, smooth in the design under common random
+    /// numbers, is minus the Harrell-Davis (1 - p) quantile of the smallest scaled margin (a
+    /// failed flight misses by 1, a whole scale).
+    fn apply_joint(
+        &self,
+        ch: &Chance,
+        flown: &[(usize, Option<Vec<f64>>)],
+        (ci, pct, count): (usize, f64, usize),
+        m: &mut Measured,
+    ) {
+        let first = ch.constraints.len();
+        let mut margins: Vec<f64> = flown
+            .iter()
+            .take(count)
+            .map(|(_, v)| {
+                v.as_ref().map_or(-1.0, |v| {
+                    ch.requirements
+                        .iter()
+                        .enumerate()
+                        .map(|(r, req)| {
+                            let scale = req.scale.unwrap_or(req.value.abs().max(1.0));
+                            let q = v[first + r];
+                            match req.op {
+                                Op::AtLeast => (q - req.value) / scale,
+                                Op::AtMost => (req.value - q) / scale,
+                                Op::Equal => -(q - req.value).abs() / scale,
+                            }
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                })
+            })
+            .collect();
+        let met = margins.iter().filter(|&&x| x >= 0.0).count();
+        margins.sort_by(f64::total_cmp);
+        let quantile = crate::montecarlo::statistics::harrell_davis(&margins, pct);
+        m.constraint_values[ci] = met as f64 / margins.len().max(1) as f64;
+        m.scaled[ci] = -quantile;
+    }
+
     /// The chance constraints' quantities in dispersed flight `i` of design `x` (`None`: the
     /// flight failed or lacks one).
     fn chance_sample(
@@ -531,8 +597,12 @@ impl DesignProblem {
                 let sv = serde_json::to_value(&s).ok()?;
                 ch.constraints
                     .iter()
-                    .map(|&(ci, _, _)| {
-                        let c = &self.constraints[ci];
+                    .map(|&(ci, _, _)| &self.constraints[ci])
+                    .chain(&ch.requirements)
+                    .map(|c| {
+                        if c.quantity == REQUIREMENTS_MET {
+                            return Some(f64::NAN);
+                        }
                         quantity(&sv, v, &c.quantity).map(|q| near(&c.quantity, q, c.value))
                     })
                     .collect::<Option<Vec<f64>>>()
@@ -595,10 +665,22 @@ impl Chance {
             .iter()
             .enumerate()
             .filter_map(|(i, c)| {
-                c.percentile
-                    .map(|p| (i, p, c.samples.unwrap_or(study::DEFAULT_CHANCE_SAMPLES)))
+                let samples = c.samples.unwrap_or(study::DEFAULT_CHANCE_SAMPLES);
+                if c.quantity == REQUIREMENTS_MET {
+                    // At least p of the flights: the margin's (1 - p) quantile.
+                    return Some((i, 100.0 * (1.0 - c.value), samples));
+                }
+                c.percentile.map(|p| (i, p, samples))
             })
             .collect();
+        let joint = spec
+            .constraints
+            .iter()
+            .any(|c| c.quantity == REQUIREMENTS_MET);
+        let requirements = match (&typed.montecarlo, joint) {
+            (Some(mc), true) => mc.requirements.clone(),
+            _ => Vec::new(),
+        };
         if constraints.is_empty() {
             return None;
         }
@@ -638,6 +720,7 @@ impl Chance {
             dispersion,
             offsets,
             constraints,
+            requirements,
         })
     }
 }

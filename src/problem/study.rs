@@ -619,12 +619,55 @@ pub fn check_optimise(
     out
 }
 
+/// The issues of a joint probability constraint: `montecarlo.requirements_met >= p`.
+fn check_joint(c: &super::study::Constraint, at: &str, typed: &Problem) -> Vec<Issue> {
+    let mut out = Vec::new();
+    if c.op != Op::AtLeast {
+        out.push(issue(
+            format!("{at}.op"),
+            serde_json::to_string(&c.op).unwrap_or_default(),
+            "allowed: \">=\" (at least this share of the dispersed flights)",
+        ));
+    }
+    if !(c.value > 0.0 && c.value < 1.0) {
+        out.push(issue(
+            format!("{at}.value"),
+            c.value.to_string(),
+            "allowed: a share above 0, below 1",
+        ));
+    }
+    if c.percentile.is_some() {
+        out.push(issue(
+            format!("{at}.percentile"),
+            "a percentile".into(),
+            "allowed: none (the share is the constraint)",
+        ));
+    }
+    if typed
+        .montecarlo
+        .as_ref()
+        .is_none_or(|m| m.requirements.is_empty())
+    {
+        out.push(issue(
+            "montecarlo.requirements".into(),
+            "none".into(),
+            "allowed: the requirements montecarlo.requirements_met counts",
+        ));
+    }
+    out
+}
+
 /// The issues of the chance constraints and their verification.
 fn check_chance(spec: &OptimiseSpec, typed: &Problem) -> Vec<Issue> {
     let mut out = Vec::new();
     let mut any = false;
     for (i, c) in spec.constraints.iter().enumerate() {
         let at = format!("optimise.constraints.{i}");
+        let joint = c.quantity == crate::optimise::design::REQUIREMENTS_MET;
+        if joint {
+            any = true;
+            out.extend(check_joint(c, &at, typed));
+        }
         if let Some(p) = c.percentile {
             any = true;
             if !(p.is_finite() && p > 0.0 && p < 100.0) {
@@ -643,11 +686,11 @@ fn check_chance(spec: &OptimiseSpec, typed: &Problem) -> Vec<Issue> {
             }
         }
         if let Some(n) = c.samples {
-            if c.percentile.is_none() {
+            if c.percentile.is_none() && !joint {
                 out.push(issue(
                     format!("{at}.samples"),
                     n.to_string(),
-                    "allowed: only with `percentile`",
+                    "allowed: only with `percentile` or montecarlo.requirements_met",
                 ));
             } else if !(10..=100_000).contains(&n) {
                 out.push(issue(
