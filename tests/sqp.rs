@@ -32,6 +32,7 @@ fn options(n: usize) -> SqpOptions {
         max_iterations: 200,
         max_evaluations: 100_000,
         tolerance: 1e-9,
+        step_tolerance: 1e-9,
         constraint_tolerance: 1e-10,
         scheme: Scheme::Central,
         steps: vec![1e-6; n],

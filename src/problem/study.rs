@@ -204,9 +204,15 @@ pub struct SqpSpec {
     /// Most iterations (default 100).
     #[serde(default = "default_iterations")]
     pub max_iterations: usize,
-    /// KKT and step tolerance, unit box (default 1e-6).
+    /// KKT tolerance, unit box (default 1e-6); also the stall tests' unless `step_tolerance`.
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// Tolerance of the stall tests: the step (unit box) and the objective's change (scaled)
+    /// on three steps running (default: `tolerance`). A problem whose derivatives limit how
+    /// small the KKT residual can get sets `tolerance` to that floor and keeps this small, so
+    /// that the run is not called stalled while it still moves.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step_tolerance: Option<f64>,
     /// Constraint tolerance, in the constraints' scales (default 1e-6).
     #[serde(default = "default_tolerance")]
     pub constraint_tolerance: f64,
@@ -239,6 +245,7 @@ impl Default for SqpSpec {
         SqpSpec {
             max_iterations: default_iterations(),
             tolerance: default_tolerance(),
+            step_tolerance: None,
             constraint_tolerance: default_tolerance(),
             difference: Scheme::default(),
             step: default_step(),
@@ -560,6 +567,7 @@ fn check_settings(spec: &OptimiseSpec) -> Vec<Issue> {
     }
     for (name, t) in [
         ("tolerance", s.tolerance),
+        ("step_tolerance", s.step_tolerance.unwrap_or(s.tolerance)),
         ("constraint_tolerance", s.constraint_tolerance),
     ] {
         if !(t.is_finite() && t > 0.0) {

@@ -305,6 +305,7 @@ fn sqp_stage(
         max_iterations: spec.sqp.max_iterations,
         max_evaluations: setup.budget,
         tolerance: spec.sqp.tolerance,
+        step_tolerance: spec.sqp.step_tolerance.unwrap_or(spec.sqp.tolerance),
         constraint_tolerance: spec.sqp.constraint_tolerance,
         scheme: spec.sqp.difference,
         steps: setup.steps.clone(),

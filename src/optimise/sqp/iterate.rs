@@ -782,10 +782,13 @@ impl<'a> Sqp<'a> {
         }
         self.tested = self.k;
         let feasible = k.max_violation <= self.opt.constraint_tolerance;
-        let f_tol = self.opt.tolerance.max(self.noise.objective / self.f_scale);
+        let f_tol = self
+            .opt
+            .step_tolerance
+            .max(self.noise.objective / self.f_scale);
         let improving = k.stationarity < 0.5 * self.best_stationarity;
         self.best_stationarity = self.best_stationarity.min(k.stationarity);
-        let small = self.last_step <= self.opt.tolerance;
+        let small = self.last_step <= self.opt.step_tolerance;
         // A full step to the edge of the trust region (which then grows) is progress the region
         // held back, whatever the objective did.
         let flat = feasible && self.f_change <= f_tol && !self.trust_limited;
@@ -802,7 +805,7 @@ impl<'a> Sqp<'a> {
                 Stall::SmallStep,
                 format!(
                     "the step fell below the tolerance {:.2e} (last {:.2e}) on three steps running, the stationarity residual not halving",
-                    self.opt.tolerance, self.last_step
+                    self.opt.step_tolerance, self.last_step
                 ),
             )
         } else {

@@ -113,8 +113,10 @@ pub struct SqpOptions {
     pub max_iterations: usize,
     /// Most evaluations (gradients included).
     pub max_evaluations: usize,
-    /// Tolerance on the step (unit box) and the KKT residuals.
+    /// Tolerance on the KKT residuals (stationarity, complementarity).
     pub tolerance: f64,
+    /// Tolerance of the stall tests: the step (unit box) and the objective's change (scaled).
+    pub step_tolerance: f64,
     /// Tolerance on constraint violations (in the constraints' own scaled units).
     pub constraint_tolerance: f64,
     /// Difference formula.
