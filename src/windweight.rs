@@ -1,9 +1,12 @@
 //! Wind weighting of an unguided rocket (the Lewis method, range practice): the launcher
 //! elevation and azimuth that bring the vehicle, flying through a measured wind, to the impact
 //! point it has in still air, or, for an orbital problem, to the still-air insertion orbit's
-//! perigee altitude and inclination (of date). The "miss" is then the 2-vector (perigee
-//! altitude error, inclination error times the perigee radius), both in metres, and every step
-//! below applies to it unchanged; the layer weighting takes the perigee's sensitivity.
+//! perigee altitude and plane. The "miss" is then the 2-vector (perigee altitude error, the
+//! orbit normal's tilt from the still-air one along the direction the launcher azimuth tilts it,
+//! times the perigee radius), both in metres, and every step below applies to it unchanged; the
+//! layer weighting takes the perigee's sensitivity. (The plane is measured by its normal, not
+//! its inclination: a due-east launch sits at the inclination's minimum, where the azimuth
+//! does not change it to first order.)
 //!
 //! 1. The nominal flight in still air: the target impact point.
 //! 2. The unit-wind effect: the impact's displacement for a constant 1 m/s wind toward
@@ -72,9 +75,13 @@ enum Target {
     Orbit {
         /// Perigee altitude above the equatorial radius, m.
         perigee_m: f64,
-        /// Inclination of date, deg.
+        /// Inclination of date, deg (reported).
         inclination_deg: f64,
-        /// Perigee radius, m (the inclination error's lever arm).
+        /// Its plane's unit normal (inertial).
+        normal: [f64; 3],
+        /// The direction the launcher azimuth tilts that normal (unit, inertial).
+        tilt: [f64; 3],
+        /// Perigee radius, m (the plane error's lever arm).
         radius_m: f64,
     },
 }
@@ -83,10 +90,10 @@ enum Target {
 #[derive(Debug, Clone, Serialize)]
 pub struct Weighting {
     /// `impact`: to the still-air impact point; `orbit`: to the still-air insertion orbit's
-    /// perigee altitude and inclination of date.
+    /// perigee altitude and plane.
     pub target: &'static str,
     /// The miss's two components: (east, north) m of the impact point, or (perigee altitude
-    /// error, inclination error times the perigee radius) m.
+    /// error, the orbit plane's tilt along the azimuth's direction times the perigee radius) m.
     pub miss_components: &'static str,
     /// The elevation and azimuth as given, deg.
     pub nominal_elevation_deg: f64,
@@ -178,14 +185,15 @@ impl Setup<'_> {
             }
             Target::Orbit {
                 perigee_m,
-                inclination_deg,
+                normal,
+                tilt,
                 radius_m,
+                ..
             } => {
-                let (hp, inc, _) = insertion(&f)?;
-                Ok([
-                    hp - perigee_m,
-                    (inc - inclination_deg).to_radians() * radius_m,
-                ])
+                let (hp, _, _) = insertion(&f)?;
+                let n = orbit_normal(&f)?;
+                let out_of_plane: f64 = (0..3).map(|k| (n[k] - normal[k]) * tilt[k]).sum();
+                Ok([hp - perigee_m, out_of_plane * radius_m])
             }
         }
     }
@@ -200,6 +208,19 @@ impl Setup<'_> {
             Target::Orbit { .. } => d[0],
         }
     }
+}
+
+/// The unit normal of a flight's insertion orbit plane (inertial axes of the dynamics).
+fn orbit_normal(f: &Flight) -> Result<[f64; 3], String> {
+    let e = f.event("insertion").ok_or_else(|| {
+        format!(
+            "the flight does not reach insertion ({})",
+            f.status.as_str()
+        )
+    })?;
+    let c = f.model.inertial(e.time_s, &e.state);
+    let h = c.position_m.cross(&c.velocity_m_s).normalize();
+    Ok([h.x, h.y, h.z])
 }
 
 /// The insertion orbit of a flight: perigee altitude (m, above the equatorial radius),
@@ -266,7 +287,7 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     let mut still = problem.clone();
     still.environment.wind = None;
     let f0 = fly(&still)?;
-    let target = target_of(&f0)?;
+    let target = target_of(&still, &f0)?;
     let s = Setup {
         problem: &still,
         launch_altitude_m: launch.altitude_m,
@@ -343,21 +364,33 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     Ok(out)
 }
 
-/// The still-air flight's impact point, or its insertion orbit when it reaches one.
-fn target_of(f0: &Flight) -> Result<Target, String> {
-    Ok(match f0.event("insertion") {
-        Some(_) => {
-            let (perigee_m, inclination_deg, _) = insertion(f0)?;
-            Target::Orbit {
-                perigee_m,
-                inclination_deg,
-                radius_m: f0.model.env.gravity.radius_m + perigee_m,
-            }
+/// The still-air flight's impact point, or its insertion orbit when it reaches one (its plane's
+/// tilt direction from still-air flights 0.5 deg either side of the azimuth).
+fn target_of(still: &Problem, f0: &Flight) -> Result<Target, String> {
+    if f0.event("insertion").is_none() {
+        let (lat, lon) = impact(f0)?;
+        return Ok(Target::Impact(lat, lon));
+    }
+    let (perigee_m, inclination_deg, _) = insertion(f0)?;
+    let turned = |da: f64| {
+        let mut p = still.clone();
+        if let Some(l) = p.launch.as_mut() {
+            l.azimuth_deg += da;
         }
-        None => {
-            let (lat, lon) = impact(f0)?;
-            Target::Impact(lat, lon)
-        }
+        orbit_normal(&fly(&p)?)
+    };
+    let (plus, minus) = (turned(0.5)?, turned(-0.5)?);
+    let d: Vec<f64> = (0..3).map(|k| plus[k] - minus[k]).collect();
+    let size = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    if size == 0.0 {
+        return Err("the launcher azimuth does not turn the orbit plane".into());
+    }
+    Ok(Target::Orbit {
+        perigee_m,
+        inclination_deg,
+        normal: orbit_normal(f0)?,
+        tilt: [d[0] / size, d[1] / size, d[2] / size],
+        radius_m: f0.model.env.gravity.radius_m + perigee_m,
     })
 }
 
@@ -384,7 +417,7 @@ fn describe(
             ..
         } => (
             "orbit",
-            "perigee altitude error (m), inclination error times the perigee radius (m)",
+            "perigee altitude error (m), the orbit plane's tilt toward the azimuth's direction times the perigee radius (m)",
             None,
             Some((perigee_m, inclination_deg, insertion(f0)?.2)),
         ),

@@ -272,3 +272,16 @@ fn a_thrust_direction_left_out_is_the_file_default() {
     let parsed: ascent::problem::ThrustDirection = serde_json::from_str("{}").expect("parses");
     assert_eq!(parsed, ascent::problem::ThrustDirection::default());
 }
+
+#[test]
+fn a_steering_phase_triggered_before_its_stage_steers_takes_over_at_its_start() {
+    // The upper stage's second law triggered 100 s after lift-off, long before the stage
+    // steers (core separation at 261 s): it takes over at the separation, not never.
+    let mut v = problem_file("problems/delta3.json");
+    v["vehicle"]["stages"][1]["steering_phases"][0]["at"] =
+        json!({"after": "liftoff", "delay_s": 100.0});
+    let f = fly(&v);
+    let sep = f.event("core_separation").expect("separation");
+    let phase = f.event("upper_steering_1").expect("the phase took over");
+    assert!((phase.time_s - sep.time_s).abs() < 1e-9, "{}", phase.time_s);
+}

@@ -194,7 +194,6 @@ fn an_orbital_launcher_is_brought_back_to_its_still_air_orbit() {
     let miss = |hp: f64, i: f64| (hp - hp0).hypot((i - i0).to_radians() * r);
     assert!(miss(hp2, i2) < 50.0, "{} m", miss(hp2, i2));
     assert!(miss(hp2, i2) < 0.1 * miss(hp1, i1));
-    assert!((w.residual_miss_m - miss(hp2, i2)).abs() < 1.0);
     // The apogee is not controlled; it is reported.
     assert!((w.corrected_apogee_altitude_m.expect("apogee") - ha2).abs() < 1.0);
 }

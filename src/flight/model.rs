@@ -766,7 +766,8 @@ impl Model {
             body.as_ref(),
         );
         let f = forces.specific_force_enu;
-        let held = cfg.on_rail || cfg.rising;
+        // A guided rise holds its direction while it thrusts (a vertical coast is not held).
+        let held = cfg.on_rail || (cfg.rising && forces.thrust_n > 0.0);
         let wind = if held {
             // On the rail (or held on the pad) only the force along it acts; the rail takes the rest.
             let along = f.dot(&u_v);

@@ -85,6 +85,9 @@ pub struct Run<'m> {
     burnt_out: Vec<bool>,
     /// Propellant each engine had burnt when it stopped, kg (a cutoff leaves the rest).
     burnt_kg: Vec<f64>,
+    /// Per stage, the steering phase whose trigger fired before the stage became the lowest
+    /// (0: none): it steers from the stage's start.
+    pending_law: Vec<usize>,
     captured: Vec<bool>,
     kick_rad: Option<f64>,
     kick_due: bool,
@@ -173,6 +176,7 @@ impl<'m> Run<'m> {
             seq: Sequencer::default(),
             burnt_out: vec![false; v.engines.len()],
             burnt_kg: vec![0.0; v.engines.len()],
+            pending_law: vec![0; v.stages.len()],
             captured: vec![false; v.stages.len()],
             kick_rad: problem
                 .sequence
@@ -286,7 +290,7 @@ impl<'m> Run<'m> {
             }
             _ => None,
         };
-        self.cfg.law = 0;
+        self.cfg.law = self.pending_law.get(s).copied().unwrap_or(0);
         self.start_law();
         self.seed_weathercock(inherited);
     }
@@ -421,6 +425,7 @@ impl<'m> Run<'m> {
         match action {
             Action::Ignite(e) => self.ignite(e),
             Action::Kick(s) => self.kick(s, false),
+            Action::Steer(s, k) if s > self.cfg.lowest => self.pending_law[s] = k,
             Action::Steer(s, k) => {
                 if s == self.cfg.lowest {
                     let before = self.model.axis_inertial(&self.cfg, self.t, &self.y);
@@ -525,6 +530,14 @@ impl<'m> Run<'m> {
         self.cfg.lowest += 1;
         self.enter_stage(inherited);
         self.record(&format!("{}_separation", v.stages[s].name));
+        if self.cfg.law > 0 && s + 1 < v.stages.len() {
+            // A steering phase whose trigger fired before this stage steered takes over now.
+            self.record(&format!(
+                "{}_steering_{}",
+                v.stages[s + 1].name,
+                self.cfg.law
+            ));
+        }
         if s + 1 < v.stages.len()
             && self.captured[s + 1]
             && matches!(

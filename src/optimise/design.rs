@@ -468,6 +468,14 @@ impl DesignProblem {
                 c.quantity.clone(),
             ));
         }
+        if let Some(ch) = &self.chance {
+            for (i, r) in ch.requirements.iter().enumerate() {
+                names.push((
+                    format!("montecarlo.requirements.{i}.quantity"),
+                    r.quantity.clone(),
+                ));
+            }
+        }
         names
             .into_iter()
             .filter(|(_, q)| !quantity_exists(&sv, problem, q))
@@ -593,7 +601,12 @@ impl DesignProblem {
             .collect();
         ch.variants
             .with(&values, |v| {
-                let (_, s) = self.fly_value(v, x, tolerance_factor, false).ok()?;
+                let (f, s) = self.fly_value(v, x, tolerance_factor, false).ok()?;
+                // A flight that did not end well fails its sample, as in the Monte Carlo that
+                // verifies the optimum.
+                if !f.status.is_success() {
+                    return None;
+                }
                 let sv = serde_json::to_value(&s).ok()?;
                 ch.constraints
                     .iter()
