@@ -119,41 +119,7 @@ impl<'m> Run<'m> {
         (t0, y0): (f64, SphericalState),
     ) -> Self {
         let ig = &problem.integrator;
-        let rtol = ig.rtol * options.tolerance_factor;
-        // Absolute floors per component: r, delta, l, v, phi, A, m, s.
-        // Error scales per component, r, delta, l, v, phi, A, m, s: the radius relative to the
-        // altitude (offset Re) with a 1 km floor; latitude, longitude and heading absolutely, to rtol
-        // rad (their origins are arbitrary: a tolerance relative to their values would be 1,000
-        // times tighter heading north than east); the flight-path angle relative to itself with a
-        // 1 mrad floor (tight near the horizontal, where the altitude is most sensitive to it);
-        // speed, mass and path relative with floors of 10 m/s, 1 kg and 1 km.
-        // The body axis, a unit vector, absolutely to rtol; not measured (infinite floor) when no
-        // stage weathercocks at a finite rate.
-        let axis_floor = if model.vehicle.weathercocks() {
-            1.0
-        } else {
-            f64::INFINITY
-        };
-        let floors = SVector::<f64, 11>::from([
-            1.0e3, 1.0, 1.0, 10.0, 1e-3, 1.0, 1.0, 1.0e3, axis_floor, axis_floor, axis_floor,
-        ]);
-        let relative =
-            SVector::<f64, 11>::from([1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
-        let mut offset = SVector::<f64, 11>::zeros();
-        offset[spherical::R] = crate::earth::EQUATORIAL_RADIUS_M;
-        let settings = Settings {
-            rtol,
-            atol: floors * rtol,
-            offset,
-            relative,
-            step_s: match ig.method {
-                Method::Rk4 => ig.step_s * options.tolerance_factor.sqrt().sqrt(),
-                Method::Dopri5 => 0.0,
-            },
-            max_step_s: ig.max_step_s,
-            min_step_s: 1e-10,
-            max_steps: ig.max_steps,
-        };
+        let settings = settings(model, problem, options);
         let mut tracker = Tracker {
             record: options.record,
             interval_s: ig.output_interval_s,
@@ -915,6 +881,46 @@ impl<'m> Run<'m> {
             message: self.message,
             drops: self.drops,
         }
+    }
+}
+
+/// The integrator's settings of a flight: tolerances per component, steps.
+fn settings(model: &Model, problem: &Problem, options: &FlyOptions) -> Settings<11> {
+    let ig = &problem.integrator;
+    let rtol = ig.rtol * options.tolerance_factor;
+    // Absolute floors per component: r, delta, l, v, phi, A, m, s.
+    // Error scales per component, r, delta, l, v, phi, A, m, s: the radius relative to the
+    // altitude (offset Re) with a 1 km floor; latitude, longitude and heading absolutely, to rtol
+    // rad (their origins are arbitrary: a tolerance relative to their values would be 1,000
+    // times tighter heading north than east); the flight-path angle relative to itself with a
+    // 1 mrad floor (tight near the horizontal, where the altitude is most sensitive to it);
+    // speed, mass and path relative with floors of 10 m/s, 1 kg and 1 km.
+    // The body axis, a unit vector, absolutely to rtol; not measured (infinite floor) when no
+    // stage weathercocks at a finite rate.
+    let axis_floor = if model.vehicle.weathercocks() {
+        1.0
+    } else {
+        f64::INFINITY
+    };
+    let floors = SVector::<f64, 11>::from([
+        1.0e3, 1.0, 1.0, 10.0, 1e-3, 1.0, 1.0, 1.0e3, axis_floor, axis_floor, axis_floor,
+    ]);
+    let relative =
+        SVector::<f64, 11>::from([1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+    let mut offset = SVector::<f64, 11>::zeros();
+    offset[spherical::R] = crate::earth::EQUATORIAL_RADIUS_M;
+    Settings {
+        rtol,
+        atol: floors * rtol,
+        offset,
+        relative,
+        step_s: match ig.method {
+            Method::Rk4 => ig.step_s * options.tolerance_factor.sqrt().sqrt(),
+            Method::Dopri5 => 0.0,
+        },
+        max_step_s: ig.max_step_s,
+        min_step_s: 1e-10,
+        max_steps: ig.max_steps,
     }
 }
 

@@ -635,6 +635,39 @@ fn steering_phases(c: &mut Checker, sp: &str, s: &Stage, events: &BTreeSet<Strin
     }
 }
 
+/// A pitch programme: times increasing, one pitch per time, one heading or one per time.
+fn pitch_table(c: &mut Checker, tp: &str, t: &super::PitchTable) {
+    let n = t.time_s.len();
+    if n == 0 || t.pitch_deg.len() != n {
+        c.push(
+            &format!("{tp}.table"),
+            format!("{n} times and {} pitches", t.pitch_deg.len()),
+            "allowed: the same number (at least 1) of each",
+        );
+    }
+    increasing(c, &format!("{tp}.table.time_s"), &t.time_s, 0.0, 1e5);
+    for (i, &p) in t.pitch_deg.iter().enumerate() {
+        c.range(&format!("{tp}.table.pitch_deg.{i}"), p, -90.0, 90.0, "deg");
+    }
+    let headings = t.heading_deg.as_ref().map_or(vec![], |h| h.expand(n));
+    if t.heading_deg.is_some() && headings.len() != n {
+        c.push(
+            &format!("{tp}.table.heading_deg"),
+            format!("{} headings for {n} times", headings.len()),
+            "allowed: one heading, or one per time",
+        );
+    }
+    for (i, &h) in headings.iter().enumerate() {
+        c.range(
+            &format!("{tp}.table.heading_deg.{i}"),
+            h,
+            -360.0,
+            360.0,
+            "deg",
+        );
+    }
+}
+
 /// The steering laws' fields: in range, and only with their modes.
 fn steering(c: &mut Checker, tp: &str, td: &super::ThrustDirection) {
     use super::TangentFrame;
@@ -667,37 +700,7 @@ fn steering(c: &mut Checker, tp: &str, td: &super::ThrustDirection) {
         );
     }
     match (&td.table, mode == ThrustMode::PitchTable) {
-        (Some(t), true) => {
-            let n = t.time_s.len();
-            if n == 0 || t.pitch_deg.len() != n {
-                c.push(
-                    &format!("{tp}.table"),
-                    format!("{n} times and {} pitches", t.pitch_deg.len()),
-                    "allowed: the same number (at least 1) of each",
-                );
-            }
-            increasing(c, &format!("{tp}.table.time_s"), &t.time_s, 0.0, 1e5);
-            for (i, &p) in t.pitch_deg.iter().enumerate() {
-                c.range(&format!("{tp}.table.pitch_deg.{i}"), p, -90.0, 90.0, "deg");
-            }
-            let headings = t.heading_deg.as_ref().map_or(vec![], |h| h.expand(n));
-            if t.heading_deg.is_some() && headings.len() != n {
-                c.push(
-                    &format!("{tp}.table.heading_deg"),
-                    format!("{} headings for {n} times", headings.len()),
-                    "allowed: one heading, or one per time",
-                );
-            }
-            for (i, &h) in headings.iter().enumerate() {
-                c.range(
-                    &format!("{tp}.table.heading_deg.{i}"),
-                    h,
-                    -360.0,
-                    360.0,
-                    "deg",
-                );
-            }
-        }
+        (Some(t), true) => pitch_table(c, tp, t),
         (None, true) => c.push(
             &format!("{tp}.table"),
             "nothing, with mode \"pitch_table\"",
