@@ -77,6 +77,8 @@ enum Target {
         perigee_m: f64,
         /// Inclination of date, deg (reported).
         inclination_deg: f64,
+        /// Apogee altitude, m (reported, not controlled).
+        apogee_m: f64,
         /// Its plane's unit normal (inertial).
         normal: [f64; 3],
         /// The direction the launcher azimuth tilts that normal (unit, inertial).
@@ -190,10 +192,9 @@ impl Setup<'_> {
                 radius_m,
                 ..
             } => {
-                let (hp, _, _) = insertion(&f)?;
-                let n = orbit_normal(&f)?;
-                let out_of_plane: f64 = (0..3).map(|k| (n[k] - normal[k]) * tilt[k]).sum();
-                Ok([hp - perigee_m, out_of_plane * radius_m])
+                let i = insertion(&f)?;
+                let out_of_plane: f64 = (0..3).map(|k| (i.normal[k] - normal[k]) * tilt[k]).sum();
+                Ok([i.perigee_m - perigee_m, out_of_plane * radius_m])
             }
         }
     }
@@ -210,22 +211,20 @@ impl Setup<'_> {
     }
 }
 
-/// The unit normal of a flight's insertion orbit plane (inertial axes of the dynamics).
-fn orbit_normal(f: &Flight) -> Result<[f64; 3], String> {
-    let e = f.event("insertion").ok_or_else(|| {
-        format!(
-            "the flight does not reach insertion ({})",
-            f.status.as_str()
-        )
-    })?;
-    let c = f.model.inertial(e.time_s, &e.state);
-    let h = c.position_m.cross(&c.velocity_m_s).normalize();
-    Ok([h.x, h.y, h.z])
+/// A flight's insertion orbit: what the orbital weighting reads of it.
+#[derive(Debug, Clone, Copy)]
+struct Inserted {
+    /// Perigee altitude above the equatorial radius, m.
+    perigee_m: f64,
+    /// Inclination of date, deg.
+    inclination_deg: f64,
+    /// Apogee altitude, m.
+    apogee_m: f64,
+    /// The plane's unit normal (inertial axes of the dynamics).
+    normal: [f64; 3],
 }
 
-/// The insertion orbit of a flight: perigee altitude (m, above the equatorial radius),
-/// inclination of date (deg) and apogee altitude (m).
-fn insertion(f: &Flight) -> Result<(f64, f64, f64), String> {
+fn insertion(f: &Flight) -> Result<Inserted, String> {
     let e = f.event("insertion").ok_or_else(|| {
         format!(
             "the flight does not reach insertion ({})",
@@ -234,11 +233,14 @@ fn insertion(f: &Flight) -> Result<(f64, f64, f64), String> {
     })?;
     let el = f.model.elements_of_date(e.time_s, &e.state);
     let r = f.model.env.gravity.radius_m;
-    Ok((
-        el.perigee_radius_m() - r,
-        el.inclination_rad.to_degrees(),
-        el.apogee_radius_m() - r,
-    ))
+    let c = f.model.inertial(e.time_s, &e.state);
+    let h = c.position_m.cross(&c.velocity_m_s).normalize();
+    Ok(Inserted {
+        perigee_m: el.perigee_radius_m() - r,
+        inclination_deg: el.inclination_rad.to_degrees(),
+        apogee_m: el.apogee_radius_m() - r,
+        normal: [h.x, h.y, h.z],
+    })
 }
 
 fn fly(p: &Problem) -> Result<Flight, String> {
@@ -324,9 +326,9 @@ pub fn weight(problem: &Problem, measured: &Wind, limits: Limits) -> Result<Weig
     let linear = s.miss(el, al, wind.clone())?;
     // 7. Refinement through the measured wind.
     let (e, a, miss, steps) = refine(&s, (el, al), linear, &wind, limits)?;
-    let (kind, components, impact_point, orbit) = describe(target, &f0)?;
+    let (kind, components, impact_point, orbit) = describe(target);
     let corrected_apogee = match orbit {
-        Some(_) => Some(insertion(&s.flight(e, a, wind.clone())?)?.2),
+        Some(_) => Some(insertion(&s.flight(e, a, wind.clone())?)?.apogee_m),
         None => None,
     };
     let mut out = Weighting {
@@ -371,13 +373,13 @@ fn target_of(still: &Problem, f0: &Flight) -> Result<Target, String> {
         let (lat, lon) = impact(f0)?;
         return Ok(Target::Impact(lat, lon));
     }
-    let (perigee_m, inclination_deg, _) = insertion(f0)?;
+    let still_air = insertion(f0)?;
     let turned = |da: f64| {
         let mut p = still.clone();
         if let Some(l) = p.launch.as_mut() {
             l.azimuth_deg += da;
         }
-        orbit_normal(&fly(&p)?)
+        Ok::<_, String>(insertion(&fly(&p)?)?.normal)
     };
     let (plus, minus) = (turned(0.5)?, turned(-0.5)?);
     let d: Vec<f64> = (0..3).map(|k| plus[k] - minus[k]).collect();
@@ -386,11 +388,12 @@ fn target_of(still: &Problem, f0: &Flight) -> Result<Target, String> {
         return Err("the launcher azimuth does not turn the orbit plane".into());
     }
     Ok(Target::Orbit {
-        perigee_m,
-        inclination_deg,
-        normal: orbit_normal(f0)?,
+        perigee_m: still_air.perigee_m,
+        inclination_deg: still_air.inclination_deg,
+        apogee_m: still_air.apogee_m,
+        normal: still_air.normal,
         tilt: [d[0] / size, d[1] / size, d[2] / size],
-        radius_m: f0.model.env.gravity.radius_m + perigee_m,
+        radius_m: f0.model.env.gravity.radius_m + still_air.perigee_m,
     })
 }
 
@@ -399,29 +402,26 @@ fn target_of(still: &Problem, f0: &Flight) -> Result<Target, String> {
 #[allow(clippy::type_complexity)]
 fn describe(
     target: Target,
-    f0: &Flight,
-) -> Result<
-    (
-        &'static str,
-        &'static str,
-        Option<(f64, f64)>,
-        Option<(f64, f64, f64)>,
-    ),
-    String,
-> {
-    Ok(match target {
+) -> (
+    &'static str,
+    &'static str,
+    Option<(f64, f64)>,
+    Option<(f64, f64, f64)>,
+) {
+    match target {
         Target::Impact(lat, lon) => ("impact", "east, north (m)", Some((lat, lon)), None),
         Target::Orbit {
             perigee_m,
             inclination_deg,
+            apogee_m,
             ..
         } => (
             "orbit",
             "perigee altitude error (m), the orbit plane's tilt toward the azimuth's direction times the perigee radius (m)",
             None,
-            Some((perigee_m, inclination_deg, insertion(f0)?.2)),
+            Some((perigee_m, inclination_deg, apogee_m)),
         ),
-    })
+    }
 }
 
 /// Go or no-go: within the launcher's limits and the tolerance.

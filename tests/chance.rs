@@ -3,6 +3,7 @@
 
 mod common;
 use common::*;
+use std::path::Path;
 
 /// The Aerobee at the highest launch elevation whose 10th-percentile impact range (over 60
 /// dispersed flights) is at least 250 km, verified by 500 other flights requiring 80 %.
@@ -27,21 +28,21 @@ fn problem(dir: &std::path::Path) -> std::path::PathBuf {
     f
 }
 
+/// `ascent optimise FILE [SETS] --out OUT`, expecting exit code `code`; its optimum.json.
+fn optimise(file: &Path, sets: &[&str], out: &Path, code: i32) -> serde_json::Value {
+    let mut args = vec!["optimise", file.to_str().expect("p")];
+    args.extend_from_slice(sets);
+    args.extend(["--out", out.to_str().expect("p")]);
+    ascent_expecting(&args, code);
+    read_json(&out.join("optimum.json"))
+}
+
 #[test]
 fn a_percentile_constraint_holds_at_the_optimum_as_an_independent_monte_carlo_measures_it() {
     let dir = tempfile::tempdir().expect("tmp");
     let file = problem(dir.path());
     let out = dir.path().join("o");
-    ascent_expecting(
-        &[
-            "optimise",
-            file.to_str().expect("p"),
-            "--out",
-            out.to_str().expect("p"),
-        ],
-        0,
-    );
-    let o = read_json(&out.join("optimum.json"));
+    let o = optimise(&file, &[], &out, 0);
     assert_eq!(o["status"], "converged", "{}", o["reason"]);
     let c = &o["constraints"][0];
     let value = c["value"].as_f64().expect("value");
@@ -93,18 +94,12 @@ fn a_verification_that_falls_short_makes_the_optimum_unverified() {
     let dir = tempfile::tempdir().expect("tmp");
     let file = problem(dir.path());
     let out = dir.path().join("o");
-    ascent_expecting(
-        &[
-            "optimise",
-            file.to_str().expect("p"),
-            "--set",
-            "optimise.chance.probability=0.995",
-            "--out",
-            out.to_str().expect("p"),
-        ],
+    let o = optimise(
+        &file,
+        &["--set", "optimise.chance.probability=0.995"],
+        &out,
         1,
     );
-    let o = read_json(&out.join("optimum.json"));
     assert_eq!(o["status"], "unverified");
     assert_eq!(o["chance"]["passed"], false);
     assert!(o["reason"]
@@ -144,20 +139,8 @@ fn a_joint_probability_of_one_requirement_is_its_percentile() {
     ]);
     let joint = dir.path().join("joint.json");
     std::fs::write(&joint, serde_json::to_string_pretty(&v).expect("s")).expect("w");
-    let run = |f: &std::path::Path, name: &str| {
-        let out = dir.path().join(name);
-        ascent_expecting(
-            &[
-                "optimise",
-                f.to_str().expect("p"),
-                "--out",
-                out.to_str().expect("p"),
-            ],
-            0,
-        );
-        read_json(&out.join("optimum.json"))
-    };
-    let (a, b) = (run(&file, "percentile"), run(&joint, "joint"));
+    let a = optimise(&file, &[], &dir.path().join("percentile"), 0);
+    let b = optimise(&joint, &[], &dir.path().join("joint"), 0);
     assert_eq!(b["status"], "converged", "{}", b["reason"]);
     let e = |o: &serde_json::Value| o["objective"]["value"].as_f64().expect("e");
     assert!((e(&a) - e(&b)).abs() < 1e-4, "{} vs {}", e(&a), e(&b));

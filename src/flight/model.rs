@@ -533,10 +533,17 @@ impl Model {
         self.vehicle.stages.get(cfg.lowest).map(|s| s.law(cfg.law))
     }
 
+    /// The direction of the velocity relative to the air at state `y` (local east, north, up;
+    /// the ground-relative direction where the air is still or the vehicle at rest in it).
+    pub fn air_direction(&self, y: &SphericalState) -> Vector3<f64> {
+        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
+        self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED])
+            .0
+    }
+
     /// The heading of the velocity relative to the air at state `y`, rad.
     pub fn air_heading_rad(&self, y: &SphericalState) -> f64 {
-        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
-        let (u, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
+        let u = self.air_direction(y);
         if u.x == 0.0 && u.y == 0.0 {
             y[spherical::HEADING]
         } else {
@@ -546,17 +553,17 @@ impl Model {
 
     /// The flight-path angle of the velocity relative to the air at state `y`, rad.
     pub fn air_flight_path_angle_rad(&self, y: &SphericalState) -> f64 {
-        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
-        let (u, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
-        u.z.clamp(-1.0, 1.0).asin()
+        self.air_direction(y).z.clamp(-1.0, 1.0).asin()
     }
 
     /// The body axis of configuration `cfg` at state `y`, inertial axes.
     pub fn axis_inertial(&self, cfg: &Config, t: f64, y: &SphericalState) -> Vector3<f64> {
         let (delta, lon) = (y[spherical::LAT], y[spherical::LON]);
-        let u_v = frames::direction_enu(y[spherical::FPA], y[spherical::HEADING]);
-        let (u_air, _) = self.air_relative(self.altitude_m(y), &u_v, y[spherical::SPEED]);
-        let u = if cfg.on_rail { u_v } else { u_air };
+        let u = if cfg.on_rail {
+            frames::direction_enu(y[spherical::FPA], y[spherical::HEADING])
+        } else {
+            self.air_direction(y)
+        };
         let axis = self.axis_enu(cfg, t, delta, lon, &u, Self::body_axis(y).as_ref());
         self.horizon_inertial(t, delta, lon).from_local(&axis)
     }

@@ -8,7 +8,7 @@ pub mod statistics;
 use crate::batch::{self, Shard};
 use crate::flight::{self, summary, FlightStatus, FlyOptions};
 use crate::problem::dispersion::Dispersion;
-use crate::problem::study::{Constraint, Op};
+use crate::problem::study::Constraint;
 use crate::problem::variants::Variants;
 use crate::problem::{paths, Problem, Source};
 use indicatif::ProgressBar;
@@ -215,11 +215,7 @@ impl MonteCarlo {
                             .iter()
                             .position(|o| *o == r.quantity)
                             .unwrap_or(0)];
-                        match r.op {
-                            Op::AtLeast => q >= r.value,
-                            Op::AtMost => q <= r.value,
-                            Op::Equal => q == r.value,
-                        }
+                        r.margin(q) >= 0.0
                     });
                 out.outputs = outputs;
                 out.impacts = self.impacts(&f);

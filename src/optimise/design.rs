@@ -561,15 +561,7 @@ impl DesignProblem {
                     ch.requirements
                         .iter()
                         .enumerate()
-                        .map(|(r, req)| {
-                            let scale = req.scale.unwrap_or(req.value.abs().max(1.0));
-                            let q = v[first + r];
-                            match req.op {
-                                Op::AtLeast => (q - req.value) / scale,
-                                Op::AtMost => (req.value - q) / scale,
-                                Op::Equal => -(q - req.value).abs() / scale,
-                            }
-                        })
+                        .map(|(r, req)| req.margin(v[first + r]))
                         .fold(f64::INFINITY, f64::min)
                 })
             })

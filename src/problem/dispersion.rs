@@ -265,6 +265,15 @@ pub fn check_montecarlo(spec: &MonteCarloSpec) -> Vec<Issue> {
                 "allowed: a finite number",
             ));
         }
+        if let Some(scale) = r.scale {
+            if !(scale.is_finite() && scale > 0.0) {
+                out.push(issue(
+                    format!("montecarlo.requirements.{i}.scale"),
+                    scale,
+                    "allowed: above 0 (the margins of a joint probability are measured in it)",
+                ));
+            }
+        }
     }
     out
 }

@@ -171,6 +171,17 @@ impl Constraint {
             1.0
         })
     }
+
+    /// How far `q` is inside the constraint, in its scale (>= 0: it holds; an equality holds
+    /// only at 0).
+    pub fn margin(&self, q: f64) -> f64 {
+        let s = self.scale_or_default();
+        match self.op {
+            Op::AtLeast => (q - self.value) / s,
+            Op::AtMost => (self.value - q) / s,
+            Op::Equal => -(q - self.value).abs() / s,
+        }
+    }
 }
 
 impl Op {

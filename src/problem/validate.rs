@@ -553,34 +553,6 @@ fn stage(
         None => {}
     }
     let td = &s.thrust_direction;
-    c.range(
-        &format!("{sp}.thrust_direction.pitch_deg"),
-        td.pitch_deg,
-        -90.0,
-        90.0,
-        "deg",
-    );
-    c.range(
-        &format!("{sp}.thrust_direction.heading_deg"),
-        td.heading_deg,
-        -360.0,
-        360.0,
-        "deg",
-    );
-    c.range(
-        &format!("{sp}.thrust_direction.epsilon_deg"),
-        td.epsilon_deg,
-        -90.0,
-        90.0,
-        "deg",
-    );
-    c.range(
-        &format!("{sp}.thrust_direction.mu_deg"),
-        td.mu_deg,
-        -90.0,
-        90.0,
-        "deg",
-    );
     if td.mode == ThrustMode::Inertial {
         if td.frame == AttitudeFrame::Launch && p.launch.is_none() {
             c.push(
@@ -623,14 +595,6 @@ fn steering_phases(c: &mut Checker, sp: &str, s: &Stage, events: &BTreeSet<Strin
                  bilinear_tangent (a steering phase starts in flight)",
             );
         }
-        for (field, x, lo, hi) in [
-            ("pitch_deg", td.pitch_deg, -90.0, 90.0),
-            ("heading_deg", td.heading_deg, -360.0, 360.0),
-            ("epsilon_deg", td.epsilon_deg, -90.0, 90.0),
-            ("mu_deg", td.mu_deg, -90.0, 90.0),
-        ] {
-            c.range(&format!("{pp}.thrust_direction.{field}"), x, lo, hi, "deg");
-        }
         steering(c, &format!("{pp}.thrust_direction"), td);
     }
 }
@@ -668,9 +632,18 @@ fn pitch_table(c: &mut Checker, tp: &str, t: &super::PitchTable) {
     }
 }
 
-/// The steering laws' fields: in range, and only with their modes.
+/// A thrust direction's fields (a stage's or a steering phase's): its angles and the steering
+/// laws' numbers in range, and each law's fields only with its mode.
 fn steering(c: &mut Checker, tp: &str, td: &super::ThrustDirection) {
     use super::TangentFrame;
+    for (field, x, lo, hi) in [
+        ("pitch_deg", td.pitch_deg, -90.0, 90.0),
+        ("heading_deg", td.heading_deg, -360.0, 360.0),
+        ("epsilon_deg", td.epsilon_deg, -90.0, 90.0),
+        ("mu_deg", td.mu_deg, -90.0, 90.0),
+    ] {
+        c.range(&format!("{tp}.{field}"), x, lo, hi, "deg");
+    }
     let mode = td.mode;
     match (td.weathercock_rate_per_s, mode) {
         (Some(k), ThrustMode::Velocity) => {
