@@ -189,3 +189,32 @@ proptest! {
         }
     }
 }
+
+fn locked_layers_stay_near<A: Atmosphere>(m: &A) {
+    let locked = m.layer(80_000.0);
+    for h in [150_000.0, 300_000.0, 1_500_000.0] {
+        let (a, b) = (m.air(h, Some(locked)), m.air(h, None));
+        assert_eq!(a.speed_of_sound_m_s, b.speed_of_sound_m_s, "{h} m");
+        assert_eq!(a.density_kg_m3, b.density_kg_m3, "{h} m");
+        assert_eq!(m.at_layer(h, locked), m.at(h), "{h} m");
+    }
+    // Just past the corner the locked layer's own formulas go on: close to the next layer's.
+    let h = 87_500.0;
+    assert_eq!(m.layer(h), locked + 1);
+    let (a, b) = (m.air(h, Some(locked)), m.air(h, None));
+    assert!(a.speed_of_sound_m_s != b.speed_of_sound_m_s);
+    // (1.5 % apart at 87.5 km in the hybrid model, whose 1962 layers above 86 km scale the
+    // molecular weight.)
+    assert!(rel(a.speed_of_sound_m_s, b.speed_of_sound_m_s) < 0.02);
+}
+
+#[test]
+fn a_layer_locked_far_from_its_altitude_gives_that_altitude_s_air() {
+    // A phase locks the layer of its start; where a corner's event was stepped over (an orbit
+    // grazing 84 km steps over the 86 km corner twice), the 71-86 km layer's -2 K/km continued
+    // to 300 km went to 1 K (clamped): Mach 391 in orbit. Beyond a neighbour layer the air is
+    // the altitude's own; inside the neighbours the locked formulas go on (smooth across a
+    // corner).
+    locked_layers_stay_near(&Us76Hybrid::new());
+    locked_layers_stay_near(&TewariAtmosphere::new());
+}

@@ -46,14 +46,14 @@ fn ours(f: &Flight, t: u64, column: &str) -> f64 {
         .rposition(|s| (s.time_s - t as f64).abs() < 1e-9)
         .expect("a row at the whole second");
     let s = &f.tracker.samples[i];
-    let a = &f.tracker.attitude[i];
+    let a = || &f.tracker.attitude[i];
     match column {
-        "yaw_rad" => a.yaw_deg.to_radians(),
-        "pitch_rad" => a.pitch_deg.to_radians(),
-        "roll_rad" => a.roll_deg.to_radians(),
-        "p_rad_s" => a.roll_rate_deg_s.to_radians(),
-        "q_rad_s" => a.pitch_rate_deg_s.to_radians(),
-        "r_rad_s" => a.yaw_rate_deg_s.to_radians(),
+        "yaw_rad" => a().yaw_deg.to_radians(),
+        "pitch_rad" => a().pitch_deg.to_radians(),
+        "roll_rad" => a().roll_deg.to_radians(),
+        "p_rad_s" => a().roll_rate_deg_s.to_radians(),
+        "q_rad_s" => a().pitch_rate_deg_s.to_radians(),
+        "r_rad_s" => a().yaw_rate_deg_s.to_radians(),
         "altitude_m" => s.altitude_m,
         "longitude_rad" => s.longitude_deg.to_radians(),
         other => panic!("no column {other}"),
@@ -164,6 +164,53 @@ fn spheres_sit_inside_the_six_tools_spread() {
             worst <= 1e-10,
             "{case} longitude {worst:e} rad outside {spread:e}"
         );
+    }
+}
+
+/// A problem flown as the point mass, in the given state form.
+fn point_mass(name: &str, state: problem::StateForm) -> Flight {
+    let mut p = load(name);
+    p.dynamics = problem::Dynamics::ThreeDof;
+    p.integrator.state = state;
+    let f = flight::fly(&p).expect("flies");
+    assert_eq!(f.status, flight::FlightStatus::Completed, "{:?}", f.message);
+    f
+}
+
+#[test]
+fn spheres_in_three_dof_sit_inside_the_six_tools_spread_and_on_the_rigid_body() {
+    // Cases 1 and 6 start at rest (the spherical state's singularity: `auto` flies them in
+    // Cartesian coordinates), case 9 at 1,000 ft/s; the point mass must fly them as the rigid
+    // body does: measured 1.6e-8 m (case 1) and 8e-9 m (case 6) apart after 30 s.
+    for (name, case) in [
+        ("nasa_case01.json", "case_01"),
+        ("nasa_case06.json", "case_06"),
+        ("nasa_case09.json", "case_09"),
+    ] {
+        let f3 = point_mass(name, problem::StateForm::Auto);
+        let r = reference(case);
+        let (worst, spread) = outside_spread(&f3, &r, "altitude_m", &[]);
+        assert!(
+            worst <= 1e-3,
+            "{case} altitude {worst:e} m outside {spread:e}"
+        );
+        let (worst, spread) = outside_spread(&f3, &r, "longitude_rad", &[]);
+        assert!(
+            worst <= 1e-10,
+            "{case} longitude {worst:e} rad outside {spread:e}"
+        );
+        let f6 = fly(name);
+        let p3 = f3
+            .model
+            .inertial(f3.final_time_s, &f3.final_state)
+            .position_m;
+        let p6 = f6
+            .model
+            .inertial(f6.final_time_s, &f6.final_state)
+            .position_m;
+        let apart = (p3 - p6).norm();
+        println!("{case}: 3-DOF and 6-DOF {apart:e} m apart");
+        assert!(apart < 1e-6, "{case}: {apart:e} m apart");
     }
 }
 

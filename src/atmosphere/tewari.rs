@@ -175,6 +175,15 @@ impl Atmosphere for TewariAtmosphere {
     }
 
     fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
-        self.state(altitude_m, layer)
+        // A layer is continued into its neighbours only (see the hybrid model's `locked`).
+        let actual = self.layer(altitude_m);
+        self.state(
+            altitude_m,
+            if actual.abs_diff(layer) > 1 {
+                actual
+            } else {
+                layer
+            },
+        )
     }
 }

@@ -148,6 +148,24 @@ impl Us76Hybrid {
         }
     }
 
+    /// The layer whose formulas give the air at `z_m` when layer `id` is locked: that one while
+    /// `z_m` lies in it or in a neighbour (a phase continues its layer a little past a corner),
+    /// the layer holding `z_m` beyond (a corner's event was stepped over: a layer continued far
+    /// from its bounds gives nonsense, such as a temperature clamped at 1 K and Mach 391 in
+    /// orbit).
+    fn locked(&self, z_m: f64, id: usize) -> Layer {
+        let actual = self.layer_of(z_m);
+        let actual_id = match actual {
+            Layer::Lower(b) => b,
+            Layer::Upper(k) => 7 + k,
+        };
+        if actual_id.abs_diff(id) > 1 {
+            actual
+        } else {
+            Self::layer_of_id(id)
+        }
+    }
+
     /// The layer holding geometric altitude `z_m`: a 1976 layer below 86 km (index into the
     /// geopotential bases), a 1962 one above (index into the upper bases).
     fn layer_of(&self, z_m: f64) -> Layer {
@@ -259,7 +277,7 @@ impl Atmosphere for Us76Hybrid {
     fn air(&self, altitude_m: f64, layer: Option<usize>) -> Air {
         let z = altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M);
         let l = match layer {
-            Some(l) => Self::layer_of_id(l),
+            Some(l) => self.locked(z, l),
             None => self.layer_of(z),
         };
         let (t_m, p) = self.temperature_pressure(z, l);
@@ -291,6 +309,7 @@ impl Atmosphere for Us76Hybrid {
 
     #[inline]
     fn at_layer(&self, altitude_m: f64, layer: usize) -> AtmosphereState {
-        self.state(altitude_m, Self::layer_of_id(layer))
+        let z = altitude_m.clamp(FLOOR_ALTITUDE_M, CEILING_ALTITUDE_M);
+        self.state(altitude_m, self.locked(z, layer))
     }
 }

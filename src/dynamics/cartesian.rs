@@ -41,3 +41,33 @@ pub fn derivatives(
     let a = gravity_vector(gravity, &r) + specific_force;
     CartesianState::from([y[3], y[4], y[5], a.x, a.y, a.z, -mass_flow_kg_s])
 }
+
+/// The point mass's flight state in planet-fixed (Earth-centred, Earth-fixed) Cartesian axes:
+/// position x, y, z (m), planet-relative velocity (m/s), mass (kg), path length (m), and the
+/// body axis as an inertial unit vector, as in the spherical state (slots 6 to 10 alike).
+pub type FlightState = SVector<f64, 11>;
+
+/// Index of the position's x component; y and z follow.
+pub const POS: usize = 0;
+/// Index of the velocity's x component; y and z follow.
+pub const VEL: usize = 3;
+
+/// The vector of three components of `y` from index `i`.
+#[inline]
+pub fn vec3(y: &FlightState, i: usize) -> Vector3<f64> {
+    Vector3::new(y[i], y[i + 1], y[i + 2])
+}
+
+/// Acceleration relative to the rotating planet at planet-fixed position `r` moving at `v`
+/// under gravity and the specific force `f` (planet-fixed axes): g + f - 2 w x v - w x (w x r).
+#[inline]
+pub fn planet_fixed_acceleration(
+    gravity: &Gravity,
+    omega_rad_s: f64,
+    r: &Vector3<f64>,
+    v: &Vector3<f64>,
+    f: &Vector3<f64>,
+) -> Vector3<f64> {
+    let w = Vector3::new(0.0, 0.0, omega_rad_s);
+    gravity_vector(gravity, r) + f - w.cross(v) * 2.0 - w.cross(&w.cross(r))
+}

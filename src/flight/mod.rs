@@ -12,6 +12,7 @@
 //! [`crate::problem::Trigger`]); when an event happens, what waits for it is scheduled.
 
 pub mod bodies;
+pub mod cartesian;
 pub mod model;
 pub mod record;
 mod run;

@@ -22,6 +22,19 @@ pub trait Equations<const N: usize> {
     }
 }
 
+/// Equations whose state is not the spherical one: the sequence and the events read its
+/// spherical view, the altitude and Mach number its own arithmetic.
+pub trait Viewed<const N: usize>: Equations<N> {
+    /// The state's derivative and the forces behind it.
+    fn rhs(&self, cfg: &Config, t: f64, y: &SVector<f64, N>) -> (SVector<f64, N>, Forces);
+    /// The spherical state of `y` at `t`.
+    fn view(&self, t: f64, y: &SVector<f64, N>) -> SphericalState;
+    /// The altitude, m, as the equations take it.
+    fn altitude_m(&self, y: &SVector<f64, N>) -> f64;
+    /// The Mach number under `cfg`, as the equations take it.
+    fn mach(&self, cfg: &Config, y: &SVector<f64, N>) -> f64;
+}
+
 impl Equations<11> for Model {
     #[inline]
     fn loads(&self, cfg: &Config, t: f64, y: &SphericalState) -> Forces {
@@ -84,6 +97,25 @@ impl Despun<'_> {
             }
             None => self.inner.0.six_rhs(cfg, t, y),
         }
+    }
+}
+
+impl Viewed<15> for Despun<'_> {
+    #[inline]
+    fn rhs(&self, cfg: &Config, t: f64, y: &SixState) -> (SixState, Forces) {
+        Despun::rhs(self, cfg, t, y)
+    }
+    fn view(&self, t: f64, y: &SixState) -> SphericalState {
+        self.inner.0.spherical_view(t, &self.body(t, y))
+    }
+    // Despinning turns the attitude and rates only.
+    #[inline]
+    fn altitude_m(&self, y: &SixState) -> f64 {
+        self.inner.0.six_altitude_m(y)
+    }
+    #[inline]
+    fn mach(&self, cfg: &Config, y: &SixState) -> f64 {
+        self.inner.0.six_mach(cfg, y)
     }
 }
 

@@ -1,16 +1,20 @@
 //! One flight in progress: its initialisation, the actions of the sequence, the integration of a
 //! phase up to the next action, the events that end a phase, and the stops.
 
+use super::cartesian::{self, PointMass};
 use super::model::{Config, Model, Steer};
-use super::record::{self, Peak, Tracker};
+use super::record::{self, Peak, Tracker, Viewed};
 use super::sequence::{Action, Armed, Sequencer};
 use super::{EventRecord, FlightStatus, FlyOptions};
 use crate::atmosphere::Atmosphere;
+use crate::dynamics::cartesian::FlightState;
 use crate::dynamics::frames;
 use crate::dynamics::rigid_body::{self as rb, SixState};
 use crate::dynamics::spherical::{self, SphericalState};
 use crate::integrate::{self, Direction, Event, IntegrationError, Settings, Stats};
-use crate::problem::{Condition, ConditionOp, ConditionQuantity, Method, Problem, StopAt};
+use crate::problem::{
+    Condition, ConditionOp, ConditionQuantity, Method, Problem, StateForm, StopAt,
+};
 use crate::vehicle::Pointing;
 use nalgebra::{SVector, Vector3};
 
@@ -45,6 +49,8 @@ pub enum StateEvent {
     MachPoint(usize),
     /// A gravity turn's air-relative flight-path angle falls to its held pitch.
     Aligned,
+    /// The spherical state comes near a singularity (see [`cartesian::singular_margin`]).
+    Singular,
 }
 
 impl StateEvent {
@@ -52,7 +58,10 @@ impl StateEvent {
     fn direction(self) -> Direction {
         match self {
             StateEvent::RailExit | StateEvent::Condition(_) => Direction::Rising,
-            StateEvent::Apogee | StateEvent::Impact | StateEvent::Aligned => Direction::Falling,
+            StateEvent::Apogee
+            | StateEvent::Impact
+            | StateEvent::Aligned
+            | StateEvent::Singular => Direction::Falling,
             StateEvent::Layer(_) | StateEvent::MachPoint(_) => Direction::Either,
         }
     }
@@ -123,6 +132,9 @@ pub struct Run<'m> {
     drops: Vec<Drop>,
     /// The 6-DOF state (`None`: the point mass); `y` is then its spherical view.
     six: Option<SixState>,
+    /// The point mass's Cartesian state at the end of its last Cartesian phase, and its view
+    /// then (reused while no action has changed the view).
+    cartesian: Option<(SphericalState, FlightState)>,
 }
 
 impl<'m> Run<'m> {
@@ -186,6 +198,7 @@ impl<'m> Run<'m> {
             message: None,
             drops: Vec::new(),
             six: model.six.as_ref().map(|_| model.six_initial(&y0)),
+            cartesian: None,
         };
         run.tracker.six_dof = run.six.is_some();
         if let Some(y6) = &run.six {
@@ -816,6 +829,10 @@ impl<'m> Run<'m> {
         if band < self.model.env.kinks_m.len() {
             kinds.push(StateEvent::Layer(band));
         }
+        // A spherical phase that comes near a singularity ends there (the next one is Cartesian).
+        if self.auto_eligible() && !self.cartesian_phase() {
+            kinds.push(StateEvent::Singular);
+        }
         // The Cd table's corners at the ends of the stretch.
         if let Some((_, stretch)) = cfg.cd_piece {
             kinds.extend(stretch.lower.map(StateEvent::MachPoint));
@@ -939,6 +956,7 @@ impl<'m> Run<'m> {
                 };
                 Box::new(move |_t, y| model.air_flight_path_angle_rad(y) - pitch)
             }
+            StateEvent::Singular => Box::new(|_t, y| cartesian::singular_margin(y) - 1.0),
             StateEvent::Condition(i) => {
                 let when = self.seq.armed[i].when.clone();
                 Box::new(move |_t, y| {
@@ -954,6 +972,9 @@ impl<'m> Run<'m> {
     pub fn integrate_phase(&mut self) -> Result<Option<StateEvent>, FlightStatus> {
         if self.six.is_some() {
             return self.integrate_phase_six();
+        }
+        if self.cartesian_phase() {
+            return self.integrate_phase_cartesian();
         }
         let model = self.model;
         let (t_next, cfg, kinds) = self.phase_plan();
@@ -1008,7 +1029,6 @@ impl<'m> Run<'m> {
         y6[rb::MASS] = self.y[spherical::MASS];
         let q = rb::attitude(&y6);
         rb::set_attitude(&mut y6, &q);
-        let (t_next, cfg, kinds) = self.phase_plan();
         // A spinning body is integrated in axes turning with its spin (exact; far fewer steps).
         let spin = y6[rb::RATES];
         let equations = record::Despun {
@@ -1016,73 +1036,105 @@ impl<'m> Run<'m> {
             spin: (self.problem.integrator.despin && spin.abs() >= DESPIN_RAD_S)
                 .then_some((self.t, spin)),
         };
-        let equations = &equations;
+        self.budget();
+        let settings = six_settings(&self.settings);
+        let (event, t, y) = self.integrate_viewed(&equations, y6, &settings)?;
+        let y = equations.body(t, &y);
+        self.six = Some(y);
+        self.y = model.spherical_view(t, &y);
+        Ok(event)
+    }
+
+    /// A 3-DOF phase in planet-fixed Cartesian coordinates, with the same events on its
+    /// spherical view.
+    fn integrate_phase_cartesian(&mut self) -> Result<Option<StateEvent>, FlightStatus> {
+        let equations = PointMass::at(self.model, &self.y);
+        // The state a phase ended with, when no action has changed its view since.
+        let y0 = match self.cartesian {
+            Some((view, y)) if view == self.y => y,
+            _ => PointMass::state_of(&self.y),
+        };
+        self.budget();
+        let settings = cartesian_settings(&self.settings);
+        let (event, t, y) = self.integrate_viewed(&equations, y0, &settings)?;
+        self.y = equations.view(t, &y);
+        self.cartesian = Some((self.y, y));
+        Ok(event)
+    }
+
+    /// Integrate a phase of equations whose events read their spherical view, from `y0`:
+    /// the event that ended it, its end and the state there.
+    fn integrate_viewed<E: Viewed<N>, const N: usize>(
+        &mut self,
+        equations: &E,
+        y0: SVector<f64, N>,
+        settings: &Settings<N>,
+    ) -> Result<(Option<StateEvent>, f64, SVector<f64, N>), FlightStatus> {
+        let model = self.model;
+        let (t_next, cfg, kinds) = self.phase_plan();
         let latest: Latest = std::cell::Cell::new(None);
         let functions: Vec<EventFunction<'_>> = kinds
             .iter()
             .map(|k| self.event_function(*k, &cfg, &latest))
             .collect();
-        type SixFunction<'a> = Box<dyn Fn(f64, &SixState) -> f64 + 'a>;
+        type ViewFunction<'a, const N: usize> = Box<dyn Fn(f64, &SVector<f64, N>) -> f64 + 'a>;
         // The events read the spherical view of a state: made once per state (every event is
         // evaluated at each step's end).
         let view = std::cell::Cell::new(None);
-        let view_of = |t: f64, y: &SixState| match view.get() {
+        let view_of = |t: f64, y: &SVector<f64, N>| match view.get() {
             Some((tv, yv, v)) if tv == t && yv == *y => v,
             _ => {
-                let v = model.spherical_view(t, &equations.body(t, y));
+                let v = equations.view(t, y);
                 view.set(Some((t, *y, v)));
                 v
             }
         };
         let view_of = &view_of;
         let cfg_ref = &cfg;
-        // Altitude and Mach number from the rigid body's own state, without the view (the same
-        // arithmetic as its equations); the other events on the view.
-        let on_view: Vec<SixFunction<'_>> = kinds
+        // Altitude and Mach number from the equations' own state, without the view (the same
+        // arithmetic as the equations); the other events on the view.
+        let on_view: Vec<ViewFunction<'_, N>> = kinds
             .iter()
             .zip(&functions)
-            .map(|(k, g)| -> SixFunction<'_> {
+            .map(|(k, g)| -> ViewFunction<'_, N> {
                 match *k {
-                    StateEvent::Impact => Box::new(move |_t, y| model.six_altitude_m(y)),
+                    StateEvent::Impact => Box::new(move |_t, y| equations.altitude_m(y)),
                     StateEvent::Layer(i) => {
                         let h = model.env.kinks_m[i];
-                        Box::new(move |_t, y| model.six_altitude_m(y) - h)
+                        Box::new(move |_t, y| equations.altitude_m(y) - h)
                     }
                     StateEvent::MachPoint(point) => {
                         let m = cfg.cd_piece.map_or(f64::INFINITY, |(table, _)| {
                             model.vehicle.cd_tables[table].point_mach(point)
                         });
-                        Box::new(move |_t, y| model.six_mach(cfg_ref, y) - m)
+                        Box::new(move |_t, y| equations.mach(cfg_ref, y) - m)
                     }
                     _ => Box::new(move |t, y| g(t, &view_of(t, y))),
                 }
             })
             .collect();
         let events = events_of(&kinds, &on_view);
-        let latest6 = std::cell::Cell::new(None);
-        let rhs = |t: f64, y: &SixState| {
+        let latest_own = std::cell::Cell::new(None);
+        let rhs = |t: f64, y: &SVector<f64, N>| {
             let (dy, f) = equations.rhs(&cfg, t, y);
-            latest6.set(Some((t, *y, dy, f)));
+            latest_own.set(Some((t, *y, dy, f)));
             dy
         };
-        self.budget();
         let mut observer = record::SegmentObserver {
             tracker: &mut self.tracker,
             model: equations,
             cfg: &cfg,
             last: None,
-            latest: &latest6,
+            latest: &latest_own,
         };
         let method = self.problem.integrator.method;
-        let mut settings = six_settings(&self.settings);
-        settings.step_s = self.settings.step_s;
         let (t, stats) = (self.t, &mut self.stats);
         let outcome = integrate_with(
             method,
             &rhs,
-            (t, y6, t_next),
+            (t, y0, t_next),
             &events,
-            &settings,
+            settings,
             &mut observer,
             stats,
         );
@@ -1090,17 +1142,34 @@ impl<'m> Run<'m> {
         // Which way a corner was crossed, judged by the function that located it.
         self.crossed = outcome.event.and_then(|i| match kinds[i] {
             k @ (StateEvent::Layer(_) | StateEvent::MachPoint(_)) => {
-                Some((k, on_view[i](self.t, &y6) < 0.0))
+                Some((k, on_view[i](self.t, &y0) < 0.0))
             }
             _ => None,
         });
         self.crossed_table = cfg.cd_piece.map(|(table, _)| table);
         self.t = outcome.t;
-        let y = equations.body(outcome.t, &outcome.y);
-        self.six = Some(y);
-        self.y = model.spherical_view(outcome.t, &y);
         self.last_step = outcome.last_step_s;
-        Ok(outcome.event.map(|i| kinds[i]))
+        Ok((outcome.event.map(|i| kinds[i]), outcome.t, outcome.y))
+    }
+
+    /// Whether the phase about to start is flown in planet-fixed Cartesian coordinates: always,
+    /// never, or (`auto`) where the spherical state would start near a singularity and none of its
+    /// holds (the rail, a guided rise, a pitch-over's plane) serves.
+    fn cartesian_phase(&self) -> bool {
+        match self.problem.integrator.state {
+            StateForm::Spherical => false,
+            StateForm::Cartesian => true,
+            StateForm::Auto => self.auto_eligible() && cartesian::singular_margin(&self.y) < 2.0,
+        }
+    }
+
+    /// Whether `auto` may choose the Cartesian state for this configuration.
+    fn auto_eligible(&self) -> bool {
+        self.problem.integrator.state == StateForm::Auto
+            && self.six.is_none()
+            && !self.cfg.on_rail
+            && !self.cfg.rising
+            && !matches!(self.cfg.steer, Steer::Pitching { .. })
     }
 
     /// The end of the phase, its configuration and the state events it watches.
@@ -1192,7 +1261,7 @@ impl<'m> Run<'m> {
                     _ => FlightStatus::PrematureImpact,
                 })
             }
-            StateEvent::Layer(_) | StateEvent::MachPoint(_) => None,
+            StateEvent::Layer(_) | StateEvent::MachPoint(_) | StateEvent::Singular => None,
             StateEvent::Aligned => {
                 self.cfg.steer = Steer::Turning;
                 let name = &self.model.vehicle.stages[self.cfg.lowest].name;
@@ -1333,6 +1402,28 @@ fn six_settings(s: &Settings<11>) -> Settings<15> {
         max_step_s: s.max_step_s,
         min_step_s: s.min_step_s,
         max_steps: s.max_steps,
+    }
+}
+
+/// The Cartesian point mass's settings from the spherical state's: the planet-fixed position
+/// to rtol x 10 km absolutely, the velocity relative with a 10 m/s floor (as the 6-DOF's), mass,
+/// path and body axis as in the spherical state.
+fn cartesian_settings(s: &Settings<11>) -> Settings<11> {
+    let rtol = s.rtol;
+    let mut atol =
+        SVector::<f64, 11>::from([1e4, 1e4, 1e4, 10.0, 10.0, 10.0, 1.0, 1e3, 0.0, 0.0, 0.0]) * rtol;
+    let mut relative =
+        SVector::<f64, 11>::from([0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0]);
+    for k in spherical::AXIS..11 {
+        atol[k] = s.atol[k];
+        relative[k] = s.relative[k];
+    }
+    Settings {
+        rtol,
+        atol,
+        offset: SVector::zeros(),
+        relative,
+        ..*s
     }
 }
 

@@ -659,8 +659,9 @@ impl Model {
         Some(body.mass_state(burnt, mdot))
     }
 
-    fn local(&self, y: &SixState, c_eb: &Matrix3<f64>) -> Local {
-        let r = rb::vec3(y, rb::POS);
+    /// The local horizon (planet-fixed axes) and the altitude at planet-fixed position `r`.
+    #[inline]
+    pub(crate) fn place(&self, r: &Vector3<f64>) -> (LocalHorizon, f64) {
         let rho = (r.x * r.x + r.y * r.y).sqrt();
         let rn = r.norm();
         let (sd, cd) = (r.z / rn, rho / rn);
@@ -677,6 +678,11 @@ impl Model {
             north: Vector3::new(-sd * cl, -sd * sl, cd),
             up: Vector3::new(cd * cl, cd * sl, sd),
         };
+        (horizon, altitude_m)
+    }
+
+    fn local(&self, y: &SixState, c_eb: &Matrix3<f64>) -> Local {
+        let (horizon, altitude_m) = self.place(&rb::vec3(y, rb::POS));
         let mut v_air = rb::vec3(y, rb::VEL);
         if let Some(w) = &self.env.wind {
             let (e, n) = w.at(altitude_m);
@@ -692,10 +698,7 @@ impl Model {
     /// Altitude of a 6-DOF state, m (as its equations take it).
     #[inline]
     pub fn six_altitude_m(&self, y: &SixState) -> f64 {
-        let r = rb::vec3(y, rb::POS);
-        let rn = r.norm();
-        let rho = (r.x * r.x + r.y * r.y).sqrt();
-        rn - self.env.shape.radius_from_cos_m(rho / rn, r.z / rn)
+        self.place(&rb::vec3(y, rb::POS)).1
     }
 
     /// Mach number of a 6-DOF state under `cfg` (its locked atmosphere layer), as its

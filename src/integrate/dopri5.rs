@@ -192,8 +192,13 @@ where
     if !all_finite(&k1) || !all_finite(&y) {
         return Err(IntegrationError::NonFinite { t_s: t });
     }
+    // A given first step (the last phase's) is never below the smallest step: a phase that ended
+    // a rounding error after its last step's end hands on a step of an ulp or two.
     let mut h = if settings.step_s > 0.0 {
-        settings.step_s.min(settings.max_step_s)
+        settings
+            .step_s
+            .max(settings.min_step_s)
+            .min(settings.max_step_s)
     } else {
         initial_step(f, t, &y, &k1, dir, settings, stats)
     };
@@ -201,6 +206,8 @@ where
     for _ in 0..settings.max_steps {
         let remaining = (t_end - t) * dir;
         let last = h >= remaining;
+        // The step the control chose, handed on (not the last step cut to the end).
+        let chosen = h;
         if last {
             h = remaining;
         }
@@ -248,7 +255,7 @@ where
                 t,
                 y,
                 event: None,
-                last_step_s: h,
+                last_step_s: chosen.max(h),
             });
         }
         h = control.accepted(err, h).min(settings.max_step_s);

@@ -895,6 +895,31 @@ pub struct Integrator {
     /// (an exact change of variables; default true: a spun stage's phases take far fewer steps).
     #[serde(default = "default_true", skip_serializing_if = "is_true")]
     pub despin: bool,
+    /// 3-DOF: the state the translational equations are integrated in: `auto` (default: the
+    /// spherical state of the seed paper, and planet-fixed Cartesian coordinates in a phase that
+    /// starts near its singularities: slower than 1 m/s, within 0.06 deg of the vertical or of a
+    /// pole), `spherical` or `cartesian` (every phase).
+    #[serde(default, skip_serializing_if = "StateForm::is_auto")]
+    pub state: StateForm,
+}
+
+/// The state the 3-DOF translational equations are integrated in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StateForm {
+    /// Spherical, and Cartesian near the spherical state's singularities.
+    #[default]
+    Auto,
+    /// The spherical state (r, delta, l, v, phi, A) throughout.
+    Spherical,
+    /// Planet-fixed Cartesian position and velocity throughout.
+    Cartesian,
+}
+
+impl StateForm {
+    fn is_auto(&self) -> bool {
+        *self == StateForm::Auto
+    }
 }
 
 fn default_rtol() -> f64 {
@@ -920,6 +945,7 @@ impl Default for Integrator {
             output_interval_s: 1.0,
             max_steps: default_max_steps(),
             despin: true,
+            state: StateForm::Auto,
         }
     }
 }

@@ -201,7 +201,12 @@ fn start(c: &mut Checker, p: &Problem) {
         c.epoch("initial_state.epoch_utc", &s.epoch_utc);
         match (&s.orbit, &s.planet_fixed) {
             (Some(o), None) => initial_orbit(c, o),
-            (None, Some(f)) => initial_planet_fixed(c, f, p.dynamics == super::Dynamics::SixDof),
+            (None, Some(f)) => initial_planet_fixed(
+                c,
+                f,
+                p.dynamics == super::Dynamics::SixDof
+                    || p.integrator.state != super::StateForm::Spherical,
+            ),
             _ => c.push(
                 "initial_state",
                 "not exactly one of `orbit` and `planet_fixed`",
@@ -259,7 +264,9 @@ fn initial_orbit(c: &mut Checker, o: &super::OrbitElements) {
 }
 
 /// The checks of an initial planet-fixed state.
-fn initial_planet_fixed(c: &mut Checker, f: &super::PlanetFixedState, six_dof: bool) {
+/// `at_rest_allowed`: the state can start at rest (6-DOF, or a 3-DOF flight whose state may be
+/// Cartesian).
+fn initial_planet_fixed(c: &mut Checker, f: &super::PlanetFixedState, at_rest_allowed: bool) {
     c.range(
         "initial_state.planet_fixed.altitude_m",
         f.altitude_m,
@@ -281,7 +288,7 @@ fn initial_planet_fixed(c: &mut Checker, f: &super::PlanetFixedState, six_dof: b
         360.0,
         "deg",
     );
-    if six_dof {
+    if at_rest_allowed {
         // The Cartesian state has no singularity at rest.
         c.range(
             "initial_state.planet_fixed.speed_m_s",
