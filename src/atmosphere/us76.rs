@@ -61,6 +61,9 @@ pub struct Us76Hybrid {
     upper_base_m: [f64; UPPER_LAYERS],
     upper_temperature_k: [f64; UPPER_LAYERS],
     upper_pressure_pa: [f64; UPPER_LAYERS],
+    /// The geometric altitude of each layer's base, by layer id (0-6 the 1976 layers, 7 and
+    /// above the 1962 ones), m.
+    layer_base_m: [f64; 7 + UPPER_LAYERS],
 }
 
 impl Default for Us76Hybrid {
@@ -130,7 +133,17 @@ impl Us76Hybrid {
             let i = hydrostatic_integral(upper_t[k], lapse, upper_base_m[k], upper_base_m[k + 1]);
             upper_p[k + 1] = upper_p[k] * (-upper_constant() * i).exp();
         }
+        let mut layer_base_m = [f64::NEG_INFINITY; 7 + UPPER_LAYERS];
+        for (b, base) in layer_base_m.iter_mut().enumerate().skip(1) {
+            *base = if b < 7 {
+                let h = BASES_GEOPOTENTIAL_M[b];
+                GEOPOTENTIAL_RADIUS_M * h / (GEOPOTENTIAL_RADIUS_M - h)
+            } else {
+                upper_base_m[b - 7]
+            };
+        }
         Us76Hybrid {
+            layer_base_m,
             base_temperature_k: t,
             base_pressure_pa: p,
             upper_base_m,
@@ -153,16 +166,20 @@ impl Us76Hybrid {
     /// the layer holding `z_m` beyond (a corner's event was stepped over: a layer continued far
     /// from its bounds gives nonsense, such as a temperature clamped at 1 K and Mach 391 in
     /// orbit).
+    #[inline]
     fn locked(&self, z_m: f64, id: usize) -> Layer {
-        let actual = self.layer_of(z_m);
-        let actual_id = match actual {
-            Layer::Lower(b) => b,
-            Layer::Upper(k) => 7 + k,
-        };
-        if actual_id.abs_diff(id) > 1 {
-            actual
-        } else {
+        let below = id
+            .checked_sub(1)
+            .map_or(f64::NEG_INFINITY, |b| self.layer_base_m[b]);
+        let above = self
+            .layer_base_m
+            .get(id + 2)
+            .copied()
+            .unwrap_or(f64::INFINITY);
+        if (below..above).contains(&z_m) {
             Self::layer_of_id(id)
+        } else {
+            self.layer_of(z_m)
         }
     }
 

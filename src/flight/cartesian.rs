@@ -19,15 +19,19 @@ use nalgebra::Vector3;
 
 /// Where the spherical state is taken as singular: slower than this (m/s), ...
 pub const SINGULAR_SPEED_M_S: f64 = 1.0;
-/// ... or with the cosine of the flight-path angle or of the latitude under this (0.057 deg).
-pub const SINGULAR_COSINE: f64 = 1e-3;
+/// ... or with the flight-path angle or the latitude closer than this to +-90 deg, rad
+/// (0.057 deg: the cosine under 1e-3).
+pub const SINGULAR_ANGLE_RAD: f64 = 1e-3;
 
 /// How far the spherical state `y` is from its singularities, in units of their thresholds
 /// (below 1: singular).
 pub fn singular_margin(y: &SphericalState) -> f64 {
+    // The angles' distances from +-90 deg stand for their cosines (equal to 1e-7 relative at
+    // the threshold; no trigonometry in every step's event check).
+    let right = std::f64::consts::FRAC_PI_2;
     let speed = y[spherical::SPEED] / SINGULAR_SPEED_M_S;
-    let fpa = y[spherical::FPA].cos().abs() / SINGULAR_COSINE;
-    let lat = y[spherical::LAT].cos().abs() / SINGULAR_COSINE;
+    let fpa = (right - y[spherical::FPA].abs()).abs() / SINGULAR_ANGLE_RAD;
+    let lat = (right - y[spherical::LAT].abs()).abs() / SINGULAR_ANGLE_RAD;
     speed.min(fpa).min(lat)
 }
 
