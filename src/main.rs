@@ -15,6 +15,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Refuse a problem with plausibility warnings (a launch under 5 deg, thrust-to-weight under
+    /// 1 at lift-off, an Isp or impulse out of its class): exit 2, nothing written.
+    #[arg(long, global = true)]
+    strict: bool,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -217,6 +221,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
+    commands::set_strict(cli.strict);
     match cli.command {
         Command::Atmosphere {
             model,

@@ -85,6 +85,7 @@ pub fn aero(
 ) -> Result<(String, i32), CommandError> {
     let overrides = parse_sets(sets)?;
     let (problem, _) = problem::load_from(&Source::file(file), file, &overrides)?;
+    super::plausibility(file, &problem)?;
     let dir =
         prepare_out(&out_dir.map_or_else(|| default_out_dir(file, "aero"), Path::to_path_buf))?;
     let (model, _, _) = Model::new(&problem)

@@ -73,6 +73,43 @@ impl From<ProblemError> for CommandError {
     }
 }
 
+/// `--strict`: plausibility warnings are bad input (exit 2, nothing written).
+static STRICT: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Make plausibility warnings bad input for the commands that follow (`--strict`).
+pub fn set_strict(on: bool) {
+    STRICT.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The plausibility warnings of a loaded problem (see [`crate::flight::plausible`]), printed on
+/// the console; under `--strict` they are bad input. A problem whose model cannot be built has
+/// none here: the run reports why.
+pub fn plausibility(
+    file: &Path,
+    p: &problem::Problem,
+) -> Result<Vec<crate::flight::plausible::Warning>, CommandError> {
+    let Ok((model, _, _)) = crate::flight::model::Model::new(p) else {
+        return Ok(Vec::new());
+    };
+    let warnings = crate::flight::plausible::warnings(p, &model);
+    let text: Vec<String> = warnings
+        .iter()
+        .map(|w| format!("`{}`: {}", w.path, w.message))
+        .collect();
+    if STRICT.load(std::sync::atomic::Ordering::Relaxed) && !warnings.is_empty() {
+        return Err(CommandError::Input(format!(
+            "{}: {} plausibility warning(s), refused under --strict:\n  - {}",
+            file.display(),
+            warnings.len(),
+            text.join("\n  - ")
+        )));
+    }
+    for t in &text {
+        eprintln!("warning: {}: {t}", file.display());
+    }
+    Ok(warnings)
+}
+
 /// Parse `--set PATH=VALUE` arguments.
 pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, f64)>, CommandError> {
     sets.iter()

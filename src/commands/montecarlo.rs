@@ -53,6 +53,7 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
     let (typed, value) = problem::load_from(&source, file, &overrides)?;
+    super::plausibility(file, &typed)?;
     if typed.dispersions.is_empty() {
         return Err(refuse(
             &name,

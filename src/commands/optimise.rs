@@ -60,6 +60,7 @@ fn prepare(file: &Path, args: &OptimiseArgs) -> Result<Prepared, CommandError> {
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
     let (problem, value) = problem::load_from(&source, file, &overrides)?;
+    super::plausibility(file, &problem)?;
     let spec = optimise_spec(&name, &problem)?;
     let pool = thread_pool(args.threads)?;
     let invalid = |issues| {
@@ -151,6 +152,8 @@ fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandErro
     let flight = flight::fly_with(&p_opt, &FlyOptions::default())
         .map_err(|e| CommandError::Run(e.to_string()))?;
     let section = html::section("Optimum", &optimum_rows(&outcome.optimum));
+    // The optimum's own warnings (a design variable may have moved a figure out of bounds).
+    let warnings = crate::flight::plausible::warnings(&p_opt, &flight.model);
     let (mut outputs, s) = flight_outputs(
         &p_opt.name,
         &flight,
@@ -162,6 +165,7 @@ fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandErro
             ("history.csv", "one row per SQP iterate"),
             ("problem_optimised.json", "the problem with the optimum applied (runs with ascent simulate)"),
         ],
+        &warnings,
     )?;
     outputs.add(
         "optimum.json",

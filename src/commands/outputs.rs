@@ -14,9 +14,11 @@ pub fn flight_outputs(
     overrides: &[Setting],
     extra_html: &str,
     extra_files: &[(&str, &str)],
+    warnings: &[crate::flight::plausible::Warning],
 ) -> Result<(OutputSet, summary::Summary), CommandError> {
     let mut s = summary::summarise(name, flight, sha);
     s.overrides = overrides.to_vec();
+    s.warnings = warnings.to_vec();
     let mut out = OutputSet::new();
     let enc = |e: &dyn std::fmt::Display| encode_error(e);
     out.add("summary.json", report::json_bytes(&s).map_err(|e| enc(&e))?);
@@ -132,6 +134,20 @@ pub fn human_summary(s: &summary::Summary) -> String {
     }
     if !loads.is_empty() {
         lines.push(format!("  {}", loads.join(", ")));
+    }
+    // Every engine's figures, where a unit typed wrong would show.
+    for e in &s.engines {
+        lines.push(format!(
+            "  {:<24} {:.3} kN s in vacuum ({:.3} at sea level) from {:.2} kg in {:.2} s: mean \
+             Isp {:.1} s vacuum, {:.1} s sea level",
+            e.name,
+            e.total_impulse_vacuum_n_s / 1000.0,
+            e.total_impulse_sea_level_n_s / 1000.0,
+            e.propellant_kg,
+            e.burn_time_s,
+            e.mean_isp_vacuum_s,
+            e.mean_isp_sea_level_s
+        ));
     }
     for e in s
         .events

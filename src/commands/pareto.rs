@@ -358,6 +358,7 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
     let (typed, value) = problem::load_from(&source, file, &overrides)?;
+    super::plausibility(file, &typed)?;
     let spec = optimise_spec(&name, &typed)?;
     let sweep = sweep_of(&name, args, &source, &typed, &value)?;
     let invalid = |issues| {

@@ -19,13 +19,21 @@ pub fn simulate(
     let overrides = parse_sets(sets)?;
     let source = Source::file(file);
     let (problem, value) = problem::load_from(&source, file, &overrides)?;
+    let warnings = super::plausibility(file, &problem)?;
     let dir =
         prepare_out(&out_dir.map_or_else(|| default_out_dir(file, "simulate"), Path::to_path_buf))?;
     let flight = flight::fly_with(&problem, &FlyOptions::default())
         .map_err(|e| CommandError::Input(format!("{}: {e}", file.display())))?;
     let sha = problem_sha256(&value);
-    let (outputs, s) =
-        flight_outputs(&problem.name, &flight, &sha, &settings(&overrides), "", &[])?;
+    let (outputs, s) = flight_outputs(
+        &problem.name,
+        &flight,
+        &sha,
+        &settings(&overrides),
+        "",
+        &[],
+        &warnings,
+    )?;
     // One schema for every command: the optimiser's quantities must name what a flight gives.
     if let Some(spec) = &problem.optimise {
         let invalid = |issues| {

@@ -45,6 +45,7 @@ pub fn windweight(file: &Path, args: &WindWeightArgs) -> Result<(String, i32), C
     let overrides = parse_sets(&args.sets)?;
     let source = Source::file(file);
     let (mut p, value) = problem::load_from(&source, file, &overrides)?;
+    let warnings = super::plausibility(file, &p)?;
     let tolerance = args.tolerance_m.unwrap_or(100.0);
     if !(tolerance.is_finite() && tolerance > 0.0) {
         return Err(CommandError::Input(format!(
@@ -106,6 +107,7 @@ pub fn windweight(file: &Path, args: &WindWeightArgs) -> Result<(String, i32), C
         &settings(&overrides),
         &extra,
         &files,
+        &warnings,
     )?;
     out.add(
         "settings.json",

@@ -14,6 +14,7 @@
 pub mod bodies;
 pub mod cartesian;
 pub mod model;
+pub mod plausible;
 pub mod record;
 mod run;
 pub mod sequence;

@@ -152,6 +152,12 @@ pub struct Summary {
     pub initial_mass_kg: f64,
     /// Payload mass, kg.
     pub payload_mass_kg: f64,
+    /// Every engine's propellant, burn time, total impulse and mean Isp (vacuum and sea level).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub engines: Vec<super::plausible::EngineFigures>,
+    /// What looks implausible in the problem (see [`super::plausible`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<super::plausible::Warning>,
     /// Every event (with the landings of the bodies that left).
     pub events: Vec<EventRow>,
     /// Where the spent stages and jettisoned parts came down.
@@ -439,6 +445,8 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
             .first()
             .map_or(y[spherical::MASS], |e| e.state[spherical::MASS]),
         payload_mass_kg: model.vehicle.payload_mass_kg,
+        engines: super::plausible::engine_figures(model),
+        warnings: Vec::new(),
         events: event_rows(flight),
         landings: flight.landings.iter().map(LandingRow::of).collect(),
         final_state: FinalState {
