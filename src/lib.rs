@@ -12,6 +12,7 @@ pub mod dynamics;
 pub mod earth;
 pub mod flight;
 pub mod gravity;
+pub mod ground;
 pub mod integrate;
 pub mod montecarlo;
 pub mod optimise;

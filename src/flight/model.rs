@@ -29,6 +29,8 @@ pub struct Environment {
     pub kinks_m: Vec<f64>,
     /// The wind (`None`: still air, or no air to move).
     pub wind: Option<WindProfile>,
+    /// The ground every body lands on.
+    pub ground: crate::ground::Ground,
 }
 
 impl Environment {
@@ -257,6 +259,14 @@ impl Environment {
                 crate::atmosphere::AtmosphereKind::Vacuum => None,
                 _ => env.wind.as_ref().and_then(problem::Wind::profile),
             },
+            ground: match &env.terrain {
+                Some(t) => crate::ground::Ground::Terrain(crate::ground::Terrain {
+                    latitude_deg: t.latitude_deg.clone(),
+                    longitude_deg: t.longitude_deg.clone(),
+                    height_m: t.height_m.clone(),
+                }),
+                None => crate::ground::Ground::Height(env.ground_height_m.unwrap_or(0.0)),
+            },
         }
     }
 }
@@ -326,7 +336,15 @@ impl Start {
 impl Model {
     /// The model of a (validated) problem, its first configuration and its initial state.
     pub fn new(p: &Problem) -> Result<(Model, Config, SphericalState), ModelError> {
-        let environment = Environment::of(&p.environment);
+        let mut environment = Environment::of(&p.environment);
+        if let (Some(l), None, None) = (
+            &p.launch,
+            p.environment.ground_height_m,
+            &p.environment.terrain,
+        ) {
+            // The ground of a launch is the site's height unless another is stated.
+            environment.ground = crate::ground::Ground::Height(l.altitude_m);
+        }
         let air_at = |h: f64| {
             let a = environment.atmosphere_at(h);
             crate::aero::drag::ReferenceAir {
@@ -454,6 +472,19 @@ impl Model {
             (v / s, s)
         } else {
             (*u_v, 0.0)
+        }
+    }
+
+    /// The ground's height under spherical state `y`, m.
+    #[inline]
+    pub fn ground_m(&self, y: &SphericalState) -> f64 {
+        match self.env.ground.constant() {
+            Some(h) => h,
+            None => self.env.ground.height_m(
+                self.geodetic_latitude_rad(y[spherical::R], y[spherical::LAT])
+                    .to_degrees(),
+                y[spherical::LON].to_degrees(),
+            ),
         }
     }
 

@@ -934,6 +934,7 @@ impl<'m> Run<'m> {
             }),
             StateEvent::Impact => Box::new(move |t, y| {
                 cached(t, y).map_or_else(|| model.altitude_m(y), |f| f.altitude_m)
+                    - model.ground_m(y)
             }),
             StateEvent::Layer(i) => {
                 let h = model.env.kinks_m[i];
@@ -1098,7 +1099,12 @@ impl<'m> Run<'m> {
             .zip(&functions)
             .map(|(k, g)| -> ViewFunction<'_, N> {
                 match *k {
-                    StateEvent::Impact => Box::new(move |_t, y| equations.altitude_m(y)),
+                    StateEvent::Impact => match model.env.ground.constant() {
+                        Some(h) => Box::new(move |_t, y| equations.altitude_m(y) - h),
+                        None => Box::new(move |t, y| {
+                            equations.altitude_m(y) - model.ground_m(&view_of(t, y))
+                        }),
+                    },
                     StateEvent::Layer(i) => {
                         let h = model.env.kinks_m[i];
                         Box::new(move |_t, y| equations.altitude_m(y) - h)

@@ -182,6 +182,29 @@ pub struct Environment {
     /// The constants of `atmosphere: "exponential"`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exponential_atmosphere: Option<ExponentialAtmosphere>,
+    /// The ground's height above the ellipsoid, m, where every body lands (default: the launch
+    /// site's altitude; 0 for a flight from a given state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_height_m: Option<f64>,
+    /// A terrain table instead of one ground height.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<TerrainTable>,
+}
+
+/// Heights above the ellipsoid on a geodetic latitude-longitude grid, bilinear between the nodes
+/// and held beyond the edges.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainTable {
+    /// Geodetic latitudes of the rows, deg, strictly increasing.
+    pub latitude_deg: Vec<f64>,
+    /// Longitudes of the columns, deg, strictly increasing, spanning under a turn.
+    pub longitude_deg: Vec<f64>,
+    /// One row of heights (m) per latitude, one value per longitude.
+    pub height_m: Vec<Vec<f64>>,
+    /// Where the heights come from.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// A benchmark planet: a sphere with point-mass gravity. Its inertial frame has its x axis
@@ -388,6 +411,8 @@ impl Default for Environment {
             atmosphere: AtmosphereKind::default(),
             gravity: GravityModel::default(),
             gravity_constants: GravityConstants::default(),
+            ground_height_m: None,
+            terrain: None,
             earth_shape: EarthShape::default(),
             earth_rotation: true,
             wind: None,

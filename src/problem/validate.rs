@@ -89,10 +89,74 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
     start(&mut c, p);
     planet_and_air(&mut c, p);
     wind(&mut c, p);
+    ground(&mut c, &p.environment);
     vehicle(&mut c, p);
     sequence_integrator_stop(&mut c, p);
     six::six_dof(&mut c, p, &event_names(p));
     c.issues
+}
+
+/// The ground: one height or a terrain table, each height within -500 m (the Dead Sea shore is
+/// -430 m) and 9,000 m.
+fn ground(c: &mut Checker, env: &super::Environment) {
+    const LOW: f64 = -500.0;
+    const HIGH: f64 = 9_000.0;
+    if let Some(h) = env.ground_height_m {
+        c.range("environment.ground_height_m", h, LOW, HIGH, "m");
+    }
+    let Some(t) = &env.terrain else {
+        return;
+    };
+    let path = "environment.terrain";
+    if env.ground_height_m.is_some() {
+        c.push(
+            path,
+            "a terrain table beside `ground_height_m`",
+            "allowed: one of the two",
+        );
+    }
+    for (axis, xs, lo, hi) in [
+        ("latitude_deg", &t.latitude_deg, -90.0, 90.0),
+        ("longitude_deg", &t.longitude_deg, -360.0, 360.0),
+    ] {
+        if xs.is_empty() {
+            c.push(
+                &format!("{path}.{axis}"),
+                "an empty list",
+                "allowed: 1 or more values",
+            );
+        }
+        increasing(c, &format!("{path}.{axis}"), xs, lo, hi);
+    }
+    if let (Some(a), Some(b)) = (t.longitude_deg.first(), t.longitude_deg.last()) {
+        if b - a >= 360.0 {
+            c.push(
+                &format!("{path}.longitude_deg"),
+                format!("a span of {} deg", b - a),
+                "allowed: under 360 deg",
+            );
+        }
+    }
+    if t.height_m.len() != t.latitude_deg.len() {
+        c.push(
+            &format!("{path}.height_m"),
+            format!("{} rows", t.height_m.len()),
+            format!("allowed: one row per latitude ({})", t.latitude_deg.len()),
+        );
+    }
+    for (i, row) in t.height_m.iter().enumerate() {
+        let rp = format!("{path}.height_m.{i}");
+        if row.len() != t.longitude_deg.len() {
+            c.push(
+                &rp,
+                format!("{} values", row.len()),
+                format!("allowed: one per longitude ({})", t.longitude_deg.len()),
+            );
+        }
+        for (j, &h) in row.iter().enumerate() {
+            c.range(&format!("{rp}.{j}"), h, LOW, HIGH, "m");
+        }
+    }
 }
 
 /// The benchmark planet and the exponential atmosphere.
