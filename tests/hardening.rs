@@ -100,6 +100,40 @@ fn ctrl_c_stops_an_optimisation_with_its_best_point() {
 }
 
 #[test]
+fn ctrl_c_during_the_sqp_prints_the_best_point_s_values_not_nan() {
+    // Interrupted inside the SQP (its flights stopped half-way), the best point is flown to the
+    // end for its record: before, the objective and every constraint printed "NaN ... VIOLATED".
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("sqp");
+    let (status, console) = interrupted_run(
+        &[
+            "optimise",
+            "problems/leo_cubesat_robust.json",
+            "--out",
+            out.to_str().expect("p"),
+            "--method",
+            "sqp",
+        ],
+        "Ctrl-C stops",
+        2_000,
+    );
+    assert_eq!(status.code(), Some(130), "{status:?}");
+    assert!(console.contains("interrupted"), "{console}");
+    assert!(!console.contains("NaN"), "{console}");
+    let opt = read_json(&out.join("optimum.json"));
+    assert_eq!(opt["status"], "interrupted");
+    assert!(
+        opt["objective"]["value"].as_f64().is_some(),
+        "{}",
+        opt["objective"]
+    );
+    for c in opt["constraints"].as_array().expect("constraints") {
+        assert!(c["value"].as_f64().is_some(), "{c}");
+    }
+    assert!(!opt["reason"].as_str().unwrap().contains("held fixed"));
+}
+
+#[test]
 fn a_killed_run_leaves_the_previous_results_intact() {
     // A first complete run, then a second one killed at once: the first run's files stay whole.
     let dir = tempfile::tempdir().expect("tmp");

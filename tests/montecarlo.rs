@@ -209,7 +209,7 @@ fn bad_dispersions_are_refused_with_exit_2_and_nothing_written() {
 fn ctrl_c_keeps_the_finished_samples_and_their_statistics() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("mc");
-    let child = spawn_started(
+    let (status, console) = interrupted_run(
         &[
             "montecarlo",
             "problems/aerobee150a.json",
@@ -219,9 +219,8 @@ fn ctrl_c_keeps_the_finished_samples_and_their_statistics() {
             out.to_str().expect("p"),
         ],
         "Ctrl-C stops",
+        500,
     );
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "{status:?}");
     let rows = std::fs::read_to_string(out.join("samples.csv"))
         .expect("samples")
@@ -232,6 +231,10 @@ fn ctrl_c_keeps_the_finished_samples_and_their_statistics() {
     assert_eq!(s["samples_flown"].as_u64(), Some(rows as u64));
     assert_eq!(s["interrupted"], true);
     assert!(rows > 0 && rows < 2_000_000, "{rows}");
+    // The console and the report say so.
+    assert!(console.contains("interrupted by Ctrl-C"), "{console}");
+    let report = std::fs::read_to_string(out.join("report.html")).expect("report");
+    assert!(report.contains("INTERRUPTED by Ctrl-C"));
     assert_no_temp_files(&out);
 }
 

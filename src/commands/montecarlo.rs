@@ -421,7 +421,17 @@ fn report_sections(mc: &Plan, st: &Statistics) -> String {
     let mut rows = vec![
         (
             "samples".to_string(),
-            format!("{} of {} (seed {})", st.flown, mc.samples, mc.seed),
+            format!(
+                "{} of {} (seed {}){}",
+                st.flown,
+                mc.samples,
+                mc.seed,
+                if st.flown < mc.samples {
+                    ": INTERRUPTED by Ctrl-C; the statistics are of the flights done"
+                } else {
+                    ""
+                }
+            ),
         ),
         (
             "flights ending as the stop says".to_string(),
@@ -824,8 +834,15 @@ fn console(
         format!(" in {wall:.2} s on {threads} threads")
     });
     let mut lines = vec![format!(
-        "{name}: {} of {} dispersed flights{how} (seed {})",
-        st.flown, mc.samples, mc.seed
+        "{name}: {} of {} dispersed flights{how} (seed {}){}",
+        st.flown,
+        mc.samples,
+        mc.seed,
+        if st.flown < mc.samples {
+            ": interrupted by Ctrl-C, the statistics are of the flights done"
+        } else {
+            ""
+        }
     )];
     lines.push(format!("  ending as the stop says: {}", share(&st.success)));
     if let Some(p) = &st.in_orbit {

@@ -55,6 +55,43 @@ pub fn spawn_started(args: &[&str], started: &str) -> std::process::Child {
     child
 }
 
+/// Run `ascent` with `args`, press Ctrl-C `delay_ms` after it says `started` on stderr, and
+/// return its exit status and what it printed on stdout.
+pub fn interrupted_run(
+    args: &[&str],
+    started: &str,
+    delay_ms: u64,
+) -> (std::process::ExitStatus, String) {
+    use std::io::BufRead;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("starts");
+    let mut lines = std::io::BufReader::new(child.stderr.take().expect("stderr"));
+    loop {
+        let mut line = String::new();
+        let n = lines.read_line(&mut line).expect("reads stderr");
+        assert!(n > 0, "ended before `{started}`");
+        if line.contains(started) {
+            break;
+        }
+    }
+    std::thread::spawn(move || std::io::copy(&mut lines, &mut std::io::sink()));
+    std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(sent.success());
+    let out = child.wait_with_output().expect("ends");
+    (
+        out.status,
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+    )
+}
+
 /// Send SIGINT (Ctrl-C) to a child and wait for it; its exit status.
 pub fn interrupt(mut child: std::process::Child) -> std::process::ExitStatus {
     let sent = Command::new("kill")

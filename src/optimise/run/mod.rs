@@ -184,6 +184,10 @@ pub fn run(
     }
     ending.interrupted = interrupted();
     let x = setup.scaling.to_x(&z);
+    if ending.interrupted {
+        // The best point's record is flown to the end: an interrupted flight has no values.
+        design.set_stop(None);
+    }
     finish(design, &setup, x, ending)
 }
 

@@ -449,11 +449,17 @@ impl<'a> Sqp<'a> {
                 k.complementarity, k.stationarity_tolerance
             ));
         }
-        if !self.der.frozen.is_empty() {
-            let (i, e) = &self.der.frozen[0];
+        // A difference stopped by Ctrl-C says nothing of the variable.
+        let frozen: Vec<_> = self
+            .der
+            .frozen
+            .iter()
+            .filter(|(_, e)| !e.0.contains("stopped from outside"))
+            .collect();
+        if let Some((i, e)) = frozen.first() {
             out.push(format!(
                 "{} variable(s) held fixed because their differences cannot be flown (variable {i}: {e})",
-                self.der.frozen.len()
+                frozen.len()
             ));
         }
         if out.is_empty() {
