@@ -21,6 +21,7 @@ pub mod pareto;
 pub mod problem;
 pub mod propulsion;
 pub mod report;
+pub mod text;
 pub mod vehicle;
 pub mod wind;
 pub mod windweight;

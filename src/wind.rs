@@ -128,7 +128,8 @@ pub struct WindFileError {
 }
 
 /// Read a profile CSV: a header naming `altitude_m`, `speed_m_s` and `from_deg` (in any order;
-/// other columns ignored), then one row per altitude, strictly increasing; `#` starts a comment.
+/// other columns ignored) or none (the three columns in that order), then one row per altitude,
+/// strictly increasing; `#` starts a comment; commas, semicolons, tabs or spaces separate.
 /// The columns (altitude, speed, direction).
 pub fn read_csv(text: &str) -> Result<[Vec<f64>; 3], WindFileError> {
     let err = |line: usize, message: String| WindFileError {
@@ -143,11 +144,22 @@ pub fn read_csv(text: &str) -> Result<[Vec<f64>; 3], WindFileError> {
         if line.is_empty() {
             continue;
         }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let fields = crate::text::fields(line);
         let Some(cols) = columns else {
             let find = |name: &str| fields.iter().position(|f| f.eq_ignore_ascii_case(name));
             match (find("altitude_m"), find("speed_m_s"), find("from_deg")) {
                 (Some(a), Some(s), Some(d)) => columns = Some([a, s, d]),
+                // No header: altitude_m, speed_m_s, from_deg in that order; this row is data.
+                _ if crate::text::numbers(&fields).is_some_and(|v| v.len() >= 3) => {
+                    columns = Some([0, 1, 2]);
+                    let v = crate::text::numbers(&fields).unwrap_or_default();
+                    for k in 0..3 {
+                        out[k].push(v[k]);
+                    }
+                    if v[1] < 0.0 {
+                        return Err(err(line_no, format!("negative speed {}", v[1])));
+                    }
+                }
                 _ => {
                     return Err(err(
                         line_no,

@@ -22,7 +22,7 @@ fn zero_dispersions_reproduce_the_nominal_flight_in_every_sample() {
         if let Some(n) = &mut d.normal {
             n.sigma = 0.0;
         }
-        if let Some(u) = &mut d.uniform {
+        if let Some(u) = &mut d.uniform_offset {
             u.high = u.low;
         }
     }
@@ -176,11 +176,11 @@ fn bad_dispersions_are_refused_with_exit_2_and_nothing_written() {
             "dispersions.0.normal.sigma",
         ),
         (
-            serde_json::json!({"path": "launch.elevation_deg", "uniform": {"low": 1, "high": -1}}),
-            "dispersions.0.uniform",
+            serde_json::json!({"path": "launch.elevation_deg", "uniform_offset": {"low": 1, "high": -1}}),
+            "dispersions.0.uniform_offset",
         ),
         (
-            serde_json::json!({"path": "launch.elevation_deg", "uniform": {"low": 0, "high": 20}}),
+            serde_json::json!({"path": "launch.elevation_deg", "uniform_offset": {"low": 0, "high": 20}}),
             "launch.elevation_deg",
         ),
     ] {

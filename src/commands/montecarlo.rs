@@ -456,21 +456,11 @@ fn report_sections(mc: &Plan, st: &Statistics) -> String {
     let d: Vec<(String, String)> = mc
         .dispersions
         .iter()
-        .map(|d| {
-            let dist = match (d.normal, d.uniform) {
-                (Some(n), _) => format!(
-                    "normal, sigma {}{}",
-                    number(n.sigma),
-                    n.truncate_sigmas
-                        .map_or(String::new(), |k| format!(", truncated at {k} sigma"))
-                ),
-                (None, Some(u)) => format!("uniform {} to {}", number(u.low), number(u.high)),
-                _ => String::new(),
-            };
-            let rel = if d.relative { " (relative)" } else { "" };
+        .zip(&mc.nominal)
+        .map(|(d, &nominal)| {
             (
                 d.path.clone(),
-                format!("{dist}{rel}. {}", d.notes.join(" ")),
+                format!("{}. {}", d.describe(nominal), d.notes.join(" ")),
             )
         })
         .collect();

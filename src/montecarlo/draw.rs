@@ -35,10 +35,10 @@ pub fn standard_normal(rng: &mut impl RngCore) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-/// The offset of dispersion `d` for sample `index`.
+/// The draw of dispersion `d` for sample `index` (an offset, or the value for `uniform_value`).
 pub fn offset(d: &Dispersion, seed: u64, index: u64) -> f64 {
     let mut rng = stream(seed, index, &d.path);
-    match (d.normal, d.uniform) {
+    match (d.normal, d.uniform()) {
         (Some(n), _) => {
             let limit = n.truncate_sigmas.unwrap_or(f64::INFINITY);
             loop {

@@ -183,7 +183,12 @@ impl MonteCarlo {
             meets: false,
             impacts: vec![None; self.plan.bodies.len()],
         };
-        let flown = self.variants.with(&inputs, |v| {
+        let written: Vec<f64> = inputs
+            .iter()
+            .zip(&self.plan.dispersions)
+            .map(|(&x, d)| d.written(x))
+            .collect();
+        let flown = self.variants.with(&written, |v| {
             let mut p = self
                 .source
                 .problem(v)

@@ -594,7 +594,7 @@ impl DesignProblem {
             .map(|k| {
                 let v = ch.variable[k].map_or(ch.file_value[k], |j| x[j]);
                 match &ch.dispersion[k] {
-                    Some(d) => d.apply(v, ch.offsets[i][k]),
+                    Some(d) => d.written(d.apply(v, ch.offsets[i][k])),
                     None => v,
                 }
             })

@@ -12,14 +12,17 @@ use serde_json::Value;
 pub struct Dispersion {
     /// The number, by its dotted path (as for `--set`).
     pub path: String,
-    /// A normal offset.
+    /// A normal offset about the nominal value (mean 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub normal: Option<Normal>,
-    /// A uniform offset.
+    /// A uniform offset added to the nominal value (format 1's `uniform`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub uniform: Option<Uniform>,
+    pub uniform_offset: Option<Uniform>,
+    /// The value itself, uniform between `low` and `high` (the nominal plays no part).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub uniform_value: Option<Uniform>,
     /// Whether the offset is a fraction of the nominal value (`value * (1 + offset)`) rather than
-    /// added to it (default false).
+    /// added to it (default false; not with `uniform_value`).
     #[serde(default)]
     pub relative: bool,
     /// Free text: the source or reasoning of the figure.
@@ -38,13 +41,13 @@ pub struct Normal {
     pub truncate_sigmas: Option<f64>,
 }
 
-/// A uniform offset between `low` and `high`.
+/// A uniform draw between `low` and `high` (an offset or a value).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Uniform {
-    /// Lowest offset.
+    /// Lowest draw.
     pub low: f64,
-    /// Highest offset.
+    /// Highest draw.
     pub high: f64,
 }
 
@@ -91,22 +94,83 @@ impl Default for MonteCarloSpec {
 }
 
 impl Dispersion {
-    /// The dispersed value of `nominal` for a draw `offset`.
-    pub fn apply(&self, nominal: f64, offset: f64) -> f64 {
-        if self.relative {
-            nominal * (1.0 + offset)
+    /// The dispersed value of `nominal` for a draw (an offset, or with `uniform_value` the
+    /// value itself), as the samples record it (a direction unwrapped, continuous about its
+    /// nominal for the statistics; see [`Dispersion::written`]).
+    pub fn apply(&self, nominal: f64, draw: f64) -> f64 {
+        if self.uniform_value.is_some() {
+            draw
+        } else if self.relative {
+            nominal * (1.0 + draw)
         } else {
-            nominal + offset
+            nominal + draw
         }
     }
 
-    /// The offsets at the ends of the distribution's support (±truncation for a truncated
+    /// The value written into the problem for a dispersed value `x`: a direction (a path ending
+    /// in `from_deg`, `azimuth_deg` or `heading_deg`) taken into [0, 360), so that an offset
+    /// works about any nominal direction.
+    pub fn written(&self, x: f64) -> f64 {
+        if self.is_direction() {
+            x.rem_euclid(360.0)
+        } else {
+            x
+        }
+    }
+
+    /// Whether the dispersed number is a direction from north, deg (taken modulo 360).
+    pub fn is_direction(&self) -> bool {
+        ["from_deg", "azimuth_deg", "heading_deg"]
+            .iter()
+            .any(|end| self.path.ends_with(end))
+    }
+
+    /// The draw's distribution: normal, or uniform (either kind).
+    pub fn uniform(&self) -> Option<Uniform> {
+        self.uniform_offset.or(self.uniform_value)
+    }
+
+    /// The draws at the ends of the distribution's support (±truncation for a truncated
     /// normal; `None` for an untruncated one).
     pub fn extremes(&self) -> Option<(f64, f64)> {
-        match (self.normal, self.uniform) {
+        match (self.normal, self.uniform()) {
             (Some(n), None) => n.truncate_sigmas.map(|k| (-k * n.sigma, k * n.sigma)),
             (None, Some(u)) => Some((u.low, u.high)),
             _ => None,
+        }
+    }
+
+    /// What is drawn, in words, for reports: the distribution and, for an offset, the values
+    /// it gives about `nominal`.
+    pub fn describe(&self, nominal: f64) -> String {
+        let n = |x: f64| format!("{}", (x * 1e9).round() / 1e9);
+        let rel = if self.relative {
+            " (a fraction of the nominal)"
+        } else {
+            ""
+        };
+        match (self.normal, self.uniform_offset, self.uniform_value) {
+            (Some(d), _, _) => format!(
+                "normal offset, sigma {}{rel}{}, about the nominal {}",
+                n(d.sigma),
+                d.truncate_sigmas
+                    .map_or(String::new(), |k| format!(", truncated at {k} sigma")),
+                n(nominal)
+            ),
+            (None, Some(u), _) => format!(
+                "uniform offset {} to {}{rel}: values {} to {}{}",
+                n(u.low),
+                n(u.high),
+                n(self.apply(nominal, u.low)),
+                n(self.apply(nominal, u.high)),
+                if self.is_direction() {
+                    " (a direction: flown modulo 360)"
+                } else {
+                    ""
+                }
+            ),
+            (None, None, Some(u)) => format!("uniform value {} to {}", n(u.low), n(u.high)),
+            _ => String::new(),
         }
     }
 }
@@ -122,8 +186,16 @@ fn issue(path: String, found: impl ToString, allowed: &str) -> Issue {
 /// The issues of one dispersion's distribution.
 fn check_distribution(at: &str, d: &Dispersion) -> Vec<Issue> {
     let mut out = Vec::new();
-    match (d.normal, d.uniform) {
-        (Some(n), None) => {
+    let uniforms = usize::from(d.uniform_offset.is_some()) + usize::from(d.uniform_value.is_some());
+    if d.relative && d.uniform_value.is_some() {
+        out.push(issue(
+            format!("{at}.relative"),
+            "true with `uniform_value`",
+            "allowed: `relative` only with an offset (`normal`, `uniform_offset`)",
+        ));
+    }
+    match (d.normal, d.uniform().filter(|_| uniforms == 1)) {
+        (Some(n), None) if uniforms == 0 => {
             if !(n.sigma.is_finite() && n.sigma > 0.0) {
                 out.push(issue(
                     format!("{at}.normal.sigma"),
@@ -143,8 +215,13 @@ fn check_distribution(at: &str, d: &Dispersion) -> Vec<Issue> {
         }
         (None, Some(u)) => {
             if !(u.low.is_finite() && u.high.is_finite() && u.low < u.high) {
+                let field = if d.uniform_offset.is_some() {
+                    "uniform_offset"
+                } else {
+                    "uniform_value"
+                };
                 out.push(issue(
-                    format!("{at}.uniform"),
+                    format!("{at}.{field}"),
                     format!("low {} and high {}", u.low, u.high),
                     "allowed: finite, low below high",
                 ));
@@ -152,7 +229,7 @@ fn check_distribution(at: &str, d: &Dispersion) -> Vec<Issue> {
         }
         _ => out.push(issue(
             at.to_string(),
-            "not exactly one of `normal` and `uniform`",
+            "not exactly one of `normal`, `uniform_offset` and `uniform_value`",
             "allowed: exactly one distribution",
         )),
     }
@@ -212,7 +289,7 @@ pub fn check_dispersions(
         }
         if let Some((lo, hi)) = d.extremes() {
             for (end, offset) in [("low end", lo), ("high end", hi)] {
-                let x = d.apply(nominal, offset);
+                let x = d.written(d.apply(nominal, offset));
                 let mut v = value.clone();
                 if paths::set_number(&mut v, &d.path, x).is_err() {
                     continue;

@@ -6,6 +6,7 @@
 //! once.
 
 pub mod dispersion;
+pub mod migration;
 pub mod paths;
 mod six_dof;
 pub mod study;
@@ -334,6 +335,12 @@ impl Source {
             Ok(p) => p,
             Err(_) => serde_path_to_error::deserialize(value).map_err(|e| {
                 let path = dotted(e.path());
+                let mut message = e.into_inner().to_string();
+                if message.starts_with("unknown field") {
+                    if let Some(h) = migration::hint(&path) {
+                        message = format!("{h}; {message}");
+                    }
+                }
                 ProblemError::Field {
                     file: name.clone(),
                     path: if path.is_empty() {
@@ -341,7 +348,7 @@ impl Source {
                     } else {
                         path
                     },
-                    message: e.into_inner().to_string(),
+                    message,
                 }
             })?,
         };

@@ -31,6 +31,10 @@ fn default_liftoff() -> String {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Problem {
+    /// The problem format the file is written in (default: this build's,
+    /// [`super::migration::FORMAT_VERSION`]); a newer one is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<u32>,
     /// A short name, used in reports.
     pub name: String,
     /// Free text.

@@ -86,6 +86,16 @@ pub fn validate(p: &Problem) -> Vec<Issue> {
     if p.name.trim().is_empty() {
         c.push("name", "an empty name", "allowed: any non-empty text");
     }
+    if let Some(f) = p.format {
+        let current = super::migration::FORMAT_VERSION;
+        if f == 0 || f > current {
+            c.push(
+                "format",
+                f,
+                format!("allowed: 1 to {current} (a newer format needs a newer ascent)"),
+            );
+        }
+    }
     start(&mut c, p);
     planet_and_air(&mut c, p);
     wind(&mut c, p);

@@ -289,10 +289,19 @@ pub fn read_csv(
         if line.is_empty() {
             continue;
         }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let fields = crate::text::fields(line);
         let Some(k) = scale else {
             header_line = line_no;
-            scale = Some(csv_header(&fields, file, line_no, unit)?);
+            let headerless = crate::text::numbers(&fields).is_some_and(|v| v.len() == 2);
+            if !headerless {
+                scale = Some(csv_header(&fields, file, line_no, unit)?);
+                continue;
+            }
+            // No header: time_s and thrust, in the problem's `unit` (newtons by default).
+            scale = Some(unit.unwrap_or(ThrustUnit::Newton).newtons());
+            let k = scale.unwrap_or(1.0);
+            let v = crate::text::numbers(&fields).unwrap_or_default();
+            b.push(line_no, v[0], v[1] * k)?;
             continue;
         };
         let values: Vec<Option<f64>> = fields.iter().map(|f| number(f)).collect();
