@@ -172,3 +172,35 @@ fn rows3(r: &[(f64, f64, f64)], sep: &str) -> String {
         .map(|(a, b, c)| format!("{a}{sep}{b}{sep}{c}\n"))
         .collect()
 }
+
+#[test]
+fn defaulted_fields_can_be_set_and_dispersed_as_if_written_out() {
+    // Before: `--set stop.coast_orbits=0` failed on a file without `stop`, and dispersions on
+    // `vehicle.cd_scale` or `environment.wind.scale` were refused unless the file wrote them.
+    let mut p = aerobee();
+    p.as_object_mut().unwrap().remove("stop");
+    p["vehicle"].as_object_mut().unwrap().remove("cd_scale");
+    let dispersions: Vec<Value> = p["dispersions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["path"] != "vehicle.cd_scale")
+        .cloned()
+        .chain([
+            json!({"path": "vehicle.cd_scale", "normal": {"sigma": 0.05}}),
+            json!({"path": "environment.wind.scale", "uniform_value": {"low": 0.5, "high": 1.5}}),
+        ])
+        .collect();
+    p["dispersions"] = json!(dispersions);
+    let dir = scratch("defaults", &p, &[]);
+    let file = dir.join("p.json");
+    let (q, _) = problem::load(&file, &[("stop.coast_orbits".into(), 0.0)]).expect("loads");
+    assert_eq!(q.stop.coast_orbits, Some(0.0));
+    std::fs::remove_dir_all(&dir).ok();
+    let (scales, _) = samples("defaults_mc", &p, "environment.wind.scale");
+    assert!(scales.iter().all(|s| (0.5..=1.5).contains(s)) && scales[0] != scales[1]);
+    let (cd, _) = samples("defaults_cd", &p, "vehicle.cd_scale");
+    let mean = cd.iter().sum::<f64>() / cd.len() as f64;
+    // The nominal is the default, 1: the mean of 200 draws of sigma 0.05 within 0.011 (3 sigma).
+    assert!((mean - 1.0).abs() < 0.011, "{mean}");
+}

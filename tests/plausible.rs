@@ -157,3 +157,34 @@ fn every_engine_s_impulse_and_isp_are_in_the_summary() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("sustainer_engine"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_separation_default_is_said_where_it_acts() {
+    // The Aerobee's sustainer without `separation`: it leaves the payload at its burnout, and
+    // the console and the summary say so (a default, not a doubt: --strict lets it pass).
+    let mut p = problem("aerobee150a.json");
+    p["vehicle"]["stages"][1]
+        .as_object_mut()
+        .unwrap()
+        .remove("separation");
+    let dir = scratch("separation", &p, &[]);
+    let out = dir.join("out");
+    let o = ascent_expecting(
+        &[
+            "--strict",
+            "simulate",
+            dir.join("p.json").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        0,
+    );
+    let err = stderr(&o);
+    assert!(
+        err.contains("`vehicle.stages.1.separation`: not given: the top stage `sustainer` separates from the payload at its own burnout"),
+        "{err}"
+    );
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["defaults"][0]["path"], "vehicle.stages.1.separation");
+    std::fs::remove_dir_all(&dir).ok();
+}

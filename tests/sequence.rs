@@ -211,3 +211,35 @@ fn a_condition_trigger_fires_where_its_last_condition_comes_to_hold() {
     let at_pressure = (q - 100.0).abs() < 1e-6;
     assert!(at_altitude || at_pressure, "{} m, {q} Pa", e.altitude_m);
 }
+
+#[test]
+fn a_capture_before_its_stage_is_the_lowest_is_said_and_taken_at_the_stage_s_start() {
+    // leo_cubesat's stage 2 captures its attitude at the rhumb-line section's jettison, just
+    // after stage 1 separates. Captured 20 s earlier (while stage 1 still burns), the attitude
+    // can only be taken when stage 2 is the lowest: the events say when each happened.
+    let mut p = problem::load(std::path::Path::new("problems/leo_cubesat.json"), &[])
+        .unwrap()
+        .0;
+    let sep = flight::fly(&p)
+        .unwrap()
+        .event("stage1_separation")
+        .unwrap()
+        .time_s;
+    let c = p.vehicle.stages[1]
+        .thrust_direction
+        .capture
+        .as_mut()
+        .expect("a capture");
+    c.after = "liftoff".into();
+    c.delay_s = sep - 20.0;
+    let f = flight::fly(&p).unwrap();
+    let deferred = f.event("stage2_capture_deferred").expect("said");
+    assert!((deferred.time_s - (sep - 20.0)).abs() < 1e-9);
+    let taken = f.event("stage2_attitude").expect("taken");
+    let sep2 = f.event("stage1_separation").unwrap().time_s;
+    assert!(
+        (taken.time_s - sep2).abs() < 1e-9,
+        "{} against {sep2}",
+        taken.time_s
+    );
+}

@@ -107,6 +107,10 @@ pub fn plausibility(
     for t in &text {
         eprintln!("warning: {}: {t}", file.display());
     }
+    // Defaults that act, said where they act (not doubts: `--strict` lets them pass).
+    for d in crate::flight::plausible::defaults_in_force(p) {
+        eprintln!("note: {}: `{}`: {}", file.display(), d.path, d.message);
+    }
     Ok(warnings)
 }
 

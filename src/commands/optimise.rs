@@ -165,7 +165,7 @@ fn write_outputs(p: &Prepared, outcome: &Outcome) -> Result<Summary, CommandErro
             ("history.csv", "one row per SQP iterate"),
             ("problem_optimised.json", "the problem with the optimum applied (runs with ascent simulate)"),
         ],
-        &warnings,
+        (&warnings, &crate::flight::plausible::defaults_in_force(&p_opt)),
     )?;
     outputs.add(
         "optimum.json",

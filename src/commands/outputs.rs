@@ -14,11 +14,15 @@ pub fn flight_outputs(
     overrides: &[Setting],
     extra_html: &str,
     extra_files: &[(&str, &str)],
-    warnings: &[crate::flight::plausible::Warning],
+    (warnings, defaults): (
+        &[crate::flight::plausible::Warning],
+        &[crate::flight::plausible::Warning],
+    ),
 ) -> Result<(OutputSet, summary::Summary), CommandError> {
     let mut s = summary::summarise(name, flight, sha);
     s.overrides = overrides.to_vec();
     s.warnings = warnings.to_vec();
+    s.defaults = defaults.to_vec();
     let mut out = OutputSet::new();
     let enc = |e: &dyn std::fmt::Display| encode_error(e);
     out.add("summary.json", report::json_bytes(&s).map_err(|e| enc(&e))?);

@@ -32,7 +32,10 @@ pub fn simulate(
         &settings(&overrides),
         "",
         &[],
-        &warnings,
+        (
+            &warnings,
+            &crate::flight::plausible::defaults_in_force(&problem),
+        ),
     )?;
     // One schema for every command: the optimiser's quantities must name what a flight gives.
     if let Some(spec) = &problem.optimise {

@@ -107,7 +107,7 @@ pub fn windweight(file: &Path, args: &WindWeightArgs) -> Result<(String, i32), C
         &settings(&overrides),
         &extra,
         &files,
-        &warnings,
+        (&warnings, &crate::flight::plausible::defaults_in_force(&p)),
     )?;
     out.add(
         "settings.json",

@@ -124,6 +124,32 @@ pub fn warnings(p: &Problem, model: &Model) -> Vec<Warning> {
     out
 }
 
+/// The defaults that decide a flight and that a reader of the file might not expect, each as
+/// (path, what acts): a stage with no `separation` separates at its own burnout, the top one
+/// from the payload (a two-stage sounding rocket's apogee 136 km instead of 208 km with the
+/// second stage kept).
+pub fn defaults_in_force(p: &Problem) -> Vec<Warning> {
+    let n = p.vehicle.stages.len();
+    p.vehicle
+        .stages
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.separation.is_none())
+        .map(|(i, s)| Warning {
+            path: format!("vehicle.stages.{i}.separation"),
+            message: if i + 1 == n && p.vehicle.payload_mass_kg > 0.0 {
+                format!(
+                    "not given: the top stage `{}` separates from the payload at its own burnout \
+                     (`{{\"after\": \"never\"}}` keeps it attached)",
+                    s.name
+                )
+            } else {
+                format!("not given: stage `{}` separates at its own burnout", s.name)
+            },
+        })
+        .collect()
+}
+
 /// The JSON path of engine `i` (in the model's order: stage by stage, engine by engine).
 fn engine_path(p: &Problem, i: usize) -> String {
     let mut k = 0;

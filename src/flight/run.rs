@@ -327,6 +327,16 @@ impl<'m> Run<'m> {
         self.start_law();
         self.seed_weathercock(inherited);
         self.hold_attitude();
+        if let Some(Pointing::Inertial {
+            capture: Some(_), ..
+        }) = self.model.vehicle.stages.get(s).map(|st| &st.pointing)
+        {
+            if self.captured[s] {
+                // A capture that fired before the stage was the lowest is taken now.
+                let name = &self.model.vehicle.stages[s].name;
+                self.record(&format!("{name}_attitude"));
+            }
+        }
     }
 
     /// The 6-DOF state's mass from the view's (where the actions change it), and the view from
@@ -561,6 +571,9 @@ impl<'m> Run<'m> {
                     self.cfg.axis = Some(self.model.attitude_inertial(attitude, self.t, &self.y));
                     self.hold_attitude();
                     self.record(&format!("{}_attitude", v.stages[s].name));
+                } else if s > self.cfg.lowest {
+                    // Said where it acts: the attitude is taken when the stage is the lowest.
+                    self.record(&format!("{}_capture_deferred", v.stages[s].name));
                 }
             }
             Action::SpinUp(s) => self.spin_up(s),

@@ -158,6 +158,9 @@ pub struct Summary {
     /// What looks implausible in the problem (see [`super::plausible`]).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<super::plausible::Warning>,
+    /// Defaults that decide the flight (see [`super::plausible::defaults_in_force`]).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub defaults: Vec<super::plausible::Warning>,
     /// Every event (with the landings of the bodies that left).
     pub events: Vec<EventRow>,
     /// Where the spent stages and jettisoned parts came down.
@@ -447,6 +450,7 @@ pub fn summarise(name: &str, flight: &Flight, problem_sha256: &str) -> Summary {
         payload_mass_kg: model.vehicle.payload_mass_kg,
         engines: super::plausible::engine_figures(model),
         warnings: Vec::new(),
+        defaults: Vec::new(),
         events: event_rows(flight),
         landings: flight.landings.iter().map(LandingRow::of).collect(),
         final_state: FinalState {

@@ -388,7 +388,20 @@ pub fn load_from(
     // A `--set` may name a field the file leaves at its default; the typed reading decides
     // whether such a field exists.
     let mut added = Vec::new();
+    let mut defaults: Option<Value> = None;
     for (path, x) in overrides {
+        if paths::get_number(&value, path).is_err() {
+            // The defaults of the problem as read so far (once).
+            if defaults.is_none() {
+                defaults = source
+                    .problem(&value)
+                    .ok()
+                    .and_then(|p| serde_json::to_value(p).ok());
+            }
+            if let Some(d) = &defaults {
+                paths::materialise(&mut value, d, path);
+            }
+        }
         match paths::set_or_add_number(&mut value, path, *x) {
             Ok(true) => added.push(path.clone()),
             Ok(false) => {}
@@ -419,6 +432,27 @@ pub fn load_from(
             })
         }
         Ok(p) => {
+            // Dispersed numbers and design variables the file leaves at their defaults are
+            // written out, so that they can be varied (the typed problem is the same).
+            let mut value = value;
+            let wanted: Vec<&str> = p
+                .dispersions
+                .iter()
+                .map(|d| d.path.as_str())
+                .chain(
+                    p.optimise
+                        .iter()
+                        .flat_map(|o| o.variables.iter().map(|v| v.path.as_str())),
+                )
+                .filter(|w| paths::get_number(&value, w).is_err())
+                .collect();
+            if !wanted.is_empty() {
+                if let Ok(d) = serde_json::to_value(&p) {
+                    for w in wanted {
+                        paths::materialise(&mut value, &d, w);
+                    }
+                }
+            }
             let mut issues: Vec<Issue> = overrides
                 .iter()
                 .filter_map(|(path, _)| variation::check(&p, path, "--set"))

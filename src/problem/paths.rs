@@ -200,6 +200,42 @@ pub fn set_or_add_number(root: &mut Value, path: &str, value: f64) -> Result<boo
     }
 }
 
+/// Write into `root` the part of `defaults` (the typed problem written out, every default in
+/// it) that `path` needs and `root` leaves out: the first missing object on the way, whole. So a
+/// field the file leaves at its default (`stop.coast_orbits` in a file without `stop`) can be
+/// set and dispersed like one written out. Whether anything was written.
+pub fn materialise(root: &mut Value, defaults: &Value, path: &str) -> bool {
+    let mut here = root;
+    let mut def = defaults;
+    for part in path.split('.') {
+        let (next_here, next_def) = match (here, def) {
+            (Value::Object(o), Value::Object(d)) => {
+                if !o.contains_key(part) {
+                    return match d.get(part) {
+                        Some(sub) => {
+                            o.insert(part.to_string(), sub.clone());
+                            true
+                        }
+                        None => false,
+                    };
+                }
+                match (o.get_mut(part), d.get(part)) {
+                    (Some(h), Some(dd)) => (h, dd),
+                    _ => return false,
+                }
+            }
+            (Value::Array(a), Value::Array(d)) => match part.parse::<usize>() {
+                Ok(i) if i < a.len() && i < d.len() => (&mut a[i], &d[i]),
+                _ => return false,
+            },
+            _ => return false,
+        };
+        here = next_here;
+        def = next_def;
+    }
+    false
+}
+
 /// Parse `PATH=VALUE`.
 pub fn parse_assignment(text: &str) -> Result<(String, f64), PathError> {
     let (path, value) = text
