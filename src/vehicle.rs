@@ -202,6 +202,8 @@ pub struct Stage {
     pub engines: Vec<usize>,
     /// When it separates.
     pub separation: Trigger,
+    /// The drag it falls with once spent (`None`: its own, nose-first).
+    pub descent: Option<Aero>,
     /// Drag while it is the lowest stage.
     pub aero: Aero,
     /// Thrust pointing while it is the lowest stage.
@@ -428,6 +430,17 @@ impl Vehicle {
                     cd_power_on: Some(on),
                     cd_power_off: Some(off),
                     area_m2,
+                },
+                descent: match &s.descent {
+                    Some(d) => {
+                        let t = table(format!("{sp}.descent.cd_table"), &d.cd_table)?;
+                        Some(Aero {
+                            cd_power_on: Some(t),
+                            cd_power_off: Some(t),
+                            area_m2: d.reference_area_m2,
+                        })
+                    }
+                    None => None,
                 },
                 pointing: pointing(&s.thrust_direction),
                 phases: s

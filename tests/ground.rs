@@ -98,3 +98,55 @@ fn a_launched_rocket_lands_at_its_site_s_height() {
     assert!((impact(&g).altitude_m - 1000.0).abs() < 1e-6);
     assert!(impact(&g).time_s > e.time_s);
 }
+
+#[test]
+fn a_tumbling_spent_stage_falls_at_its_terminal_speed() {
+    // The Aerobee's booster given a tumbling descent (Cd 1.2 on its side, 2.6 m x 0.38 m): it
+    // lands at the terminal speed sqrt(2 m g / (rho Cd A)) of the air at the ground (0.4 %:
+    // gravity there is 9.80 m/s^2 and the fall has not quite settled), sooner and nearer than
+    // nose-first (released at 258 m/s, a tumbling booster is stopped by its drag).
+    let path = std::path::Path::new("problems/aerobee150a.json");
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["vehicle"]["cd_tables"]["tumbling"] = json!({"mach": [0.0, 5.0], "cd": [1.2, 1.2]});
+    let area = 2.6 * 0.38;
+    v["vehicle"]["stages"][0]["descent"] =
+        json!({"cd_table": "tumbling", "reference_area_m2": area});
+    v.as_object_mut().unwrap().remove("dispersions");
+    let tumbling = flight::fly(&from_json("tumble", &v)).unwrap();
+    let nose = flight::fly(&problem::load(path, &[]).unwrap().0).unwrap();
+    let land = |f: &Flight| {
+        f.landings
+            .iter()
+            .find(|l| l.name == "booster")
+            .unwrap()
+            .clone()
+    };
+    let (t, n) = (land(&tumbling), land(&nose));
+    let mass = t.mass_kg;
+    let rho = 1.225; // the ground at Wallops, 0 m
+    let g = 9.80;
+    let terminal = (2.0 * mass * g / (rho * 1.2 * area)).sqrt();
+    let speed = t.event.state[3];
+    println!(
+        "tumbling: {speed} m/s at {} s (terminal {terminal}); nose-first {} m/s at {} s",
+        t.time_s, n.event.state[3], n.time_s
+    );
+    assert!(
+        (speed / terminal - 1.0).abs() < 0.01,
+        "{speed} against {terminal}"
+    );
+    assert!(t.time_s < n.time_s && t.downrange_m < n.downrange_m);
+}
+
+#[test]
+fn a_body_started_on_the_ground_going_down_has_landed() {
+    // NASA's cannonball fired into the ground (flight-path angle -45 deg at 0 m): the altitude
+    // never falls through the ground, it starts on it. Before, it flew on underground for
+    // 11,153 s to a step-size underflow (found by the numbers fuzz target).
+    let text = std::fs::read_to_string("problems/nasa_case09.json").unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["initial_state"]["planet_fixed"]["flight_path_angle_deg"] = json!(-45.0);
+    let f = flight::fly(&from_json("into", &v)).unwrap();
+    assert_eq!(f.status, flight::FlightStatus::PrematureImpact);
+    assert_eq!(impact(&f).time_s, 0.0);
+}

@@ -130,6 +130,21 @@ pub fn warnings(p: &Problem, model: &Model) -> Vec<Warning> {
 /// second stage kept).
 pub fn defaults_in_force(p: &Problem) -> Vec<Warning> {
     let n = p.vehicle.stages.len();
+    let falls = p
+        .vehicle
+        .stages
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.descent.is_none())
+        .filter(|(_, s)| s.separation.as_ref().is_none_or(|t| t.after != "never"))
+        .map(|(i, s)| Warning {
+            path: format!("vehicle.stages.{i}.descent"),
+            message: format!(
+                "not given: the spent stage `{}` falls nose-first, on its power-off Cd table and \
+                 area (a tumbling stage falls slower: give `descent`)",
+                s.name
+            ),
+        });
     p.vehicle
         .stages
         .iter()
@@ -147,6 +162,7 @@ pub fn defaults_in_force(p: &Problem) -> Vec<Warning> {
                 format!("not given: stage `{}` separates at its own burnout", s.name)
             },
         })
+        .chain(falls)
         .collect()
 }
 

@@ -651,7 +651,7 @@ impl<'m> Run<'m> {
             Some(_) => Model::body_axis(&self.y).unwrap_or_else(Vector3::z),
             None => self.model.axis_inertial(&self.cfg, self.t, &self.y),
         };
-        let own = v.stages[s].aero;
+        let own = v.stages[s].descent.unwrap_or(v.stages[s].aero);
         self.drop_body(&v.stages[s].name, dropped, Some(own));
         self.y[spherical::MASS] -= dropped;
         self.cfg.lowest += 1;
@@ -777,6 +777,14 @@ impl<'m> Run<'m> {
             self.message = Some("no engine burning on the rail: the vehicle never moves".into());
             return Some(FlightStatus::NoLiftoff);
         }
+        // A body at or under the ground, not rising, has landed (an impact event needs the
+        // altitude to fall through the ground: one started on it and going down never would).
+        if !self.cfg.on_rail
+            && self.altitude_now() <= self.model.ground_m(&self.y)
+            && self.model.climb_rate_m_s(&self.y) <= 0.0
+        {
+            return self.on_event(StateEvent::Impact);
+        }
         if self.t >= self.t_max {
             return Some(if stop == StopAt::Time {
                 FlightStatus::Completed
@@ -811,6 +819,13 @@ impl<'m> Run<'m> {
         let period = el.period_s(self.model.env.gravity.mu_m3_s2);
         // The coast is not cut short by `stop.max_time_s`, which limits the ascent.
         self.t_max = self.t + orbits * period;
+        // At most 20,000 rows a revolution (a near-lunar orbit's coast at 1 s was 700,000 rows
+        // and a 480 MB figure); a low orbit's stay at the problem's interval.
+        let interval = self.tracker.interval_s.max(period / 20_000.0);
+        if interval > self.tracker.interval_s {
+            self.tracker.interval_s = interval;
+            self.tracker.next_sample = (self.t / interval).ceil() as u64;
+        }
         if orbits >= 1.0 {
             self.seq.schedule(self.t + period, Action::RevolutionEnd);
         }

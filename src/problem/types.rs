@@ -195,6 +195,19 @@ pub struct Environment {
     pub terrain: Option<TerrainTable>,
 }
 
+/// The drag of a spent stage's fall.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Descent {
+    /// A Cd table of `vehicle.cd_tables` (a tumbling body's, on `reference_area_m2`).
+    pub cd_table: String,
+    /// Its reference area, m^2 (a tumbling cylinder's is often its side, length x diameter).
+    pub reference_area_m2: f64,
+    /// Where the figures come from.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
 /// Heights above the ellipsoid on a geodetic latitude-longitude grid, bilinear between the nodes
 /// and held beyond the edges.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -515,6 +528,10 @@ pub struct Stage {
     /// When it separates (default: at its own burnout).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub separation: Option<Trigger>,
+    /// How the spent stage falls once separated (default: nose-first, on its power-off table
+    /// and area): a tumbling stage's drag.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub descent: Option<Descent>,
     /// Reference area of this stage's Cd tables, m^2 (default `vehicle.reference_area_m2`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference_area_m2: Option<f64>,

@@ -746,6 +746,15 @@ fn stage(
     if let Some(t) = &s.cd_power_off {
         known_table(c, &format!("{sp}.cd_power_off"), t);
     }
+    if let Some(d) = &s.descent {
+        known_table(c, &format!("{sp}.descent.cd_table"), &d.cd_table);
+        c.positive(
+            &format!("{sp}.descent.reference_area_m2"),
+            d.reference_area_m2,
+            1e3,
+            "m^2",
+        );
+    }
     match &s.separation {
         Some(t) => trigger(c, &format!("{sp}.separation"), t, events),
         None if s.engines.is_empty() => c.push(
