@@ -5,20 +5,10 @@
 use ascent::flight;
 use ascent::problem;
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
 use common::*;
-
-fn scratch(name: &str, problem: &Value, extra: &[(&str, &str)]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ascent_format_{name}_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("p.json"), problem.to_string()).unwrap();
-    for (f, text) in extra {
-        std::fs::write(dir.join(f), text).unwrap();
-    }
-    dir
-}
 
 fn aerobee() -> Value {
     read_json(Path::new("problems/aerobee150a.json"))

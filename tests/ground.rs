@@ -1,19 +1,11 @@
 //! The ground (#24): every body lands at the launch site's height by default, at a stated
 //! height, or on a terrain table, not on the ellipsoid.
 
+mod common;
 use ascent::flight::{self, Flight};
 use ascent::problem;
+use common::from_json;
 use serde_json::{json, Value};
-
-fn from_json(name: &str, v: &Value) -> problem::Problem {
-    let dir = std::env::temp_dir().join(format!("ascent_ground_{name}_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("p.json");
-    std::fs::write(&file, v.to_string()).unwrap();
-    let p = problem::load(&file, &[]).expect("valid").0;
-    std::fs::remove_dir_all(&dir).ok();
-    p
-}
 
 /// A body dropped at rest from 9,144 m over a still sphere of central gravity, in vacuum.
 fn drop(ground: Value) -> Value {

@@ -234,7 +234,7 @@ fn ctrl_c_keeps_the_finished_samples_and_their_statistics() {
     // The console and the report say so.
     assert!(console.contains("interrupted by Ctrl-C"), "{console}");
     let report = std::fs::read_to_string(out.join("report.html")).expect("report");
-    assert!(report.contains("INTERRUPTED by Ctrl-C"));
+    assert!(report.contains("INTERRUPTED BY CTRL-C"));
     assert_no_temp_files(&out);
 }
 

@@ -2,21 +2,10 @@
 //! the run, `--strict` for scripts, and every engine's impulse and Isp in the summary.
 
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 mod common;
 use common::*;
-
-/// A scratch directory holding `problem` as `p.json` (and the files `extra` names).
-fn scratch(name: &str, problem: &Value, extra: &[(&str, String)]) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("ascent_plausible_{name}_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::write(dir.join("p.json"), problem.to_string()).unwrap();
-    for (f, text) in extra {
-        std::fs::write(dir.join(f), text).unwrap();
-    }
-    dir
-}
 
 fn problem(name: &str) -> Value {
     read_json(Path::new(&format!("problems/{name}")))
@@ -99,7 +88,7 @@ fn thrust_in_kilonewtons_under_a_newton_header_shows_in_the_isp() {
     engine["thrust_file"] = json!({"file": "kn.csv"});
     engine.as_object_mut().unwrap().remove("total_impulse_ns");
     p.as_object_mut().unwrap().remove("dispersions");
-    let dir = scratch("kn", &p, &[("kn.csv", csv)]);
+    let dir = scratch("kn", &p, &[("kn.csv", csv.as_str())]);
     let file = dir.join("p.json");
     let out = dir.join("out");
     let o = ascent(&[

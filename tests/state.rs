@@ -4,20 +4,11 @@
 //! coordinates, checked here against closed forms, the rigid body and the spherical state
 //! itself where it is regular.
 
+mod common;
 use ascent::flight::{self, Flight, FlightStatus};
 use ascent::problem;
+use common::from_json;
 use serde_json::{json, Value};
-
-/// A problem from JSON, loaded and checked as a file is.
-fn from_json(name: &str, v: &Value) -> problem::Problem {
-    let dir = std::env::temp_dir().join(format!("ascent_state_{name}_{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("p.json");
-    std::fs::write(&file, v.to_string()).unwrap();
-    let p = problem::load(&file, &[]).expect("valid").0;
-    std::fs::remove_dir_all(&dir).ok();
-    p
-}
 
 /// NASA check-case 1 (a sphere dropped from 9,144 m at rest) as the point mass, its heading,
 /// gravity and wind as given.

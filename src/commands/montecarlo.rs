@@ -417,6 +417,15 @@ fn share(p: &Probability) -> String {
     )
 }
 
+/// What a run stopped by Ctrl-C says after its count of flights (nothing for a whole run).
+fn interrupted_note(mc: &Plan, st: &Statistics) -> &'static str {
+    if st.flown < mc.samples {
+        ": interrupted by Ctrl-C; the statistics are of the flights done"
+    } else {
+        ""
+    }
+}
+
 fn report_sections(mc: &Plan, st: &Statistics) -> String {
     let mut rows = vec![
         (
@@ -426,11 +435,7 @@ fn report_sections(mc: &Plan, st: &Statistics) -> String {
                 st.flown,
                 mc.samples,
                 mc.seed,
-                if st.flown < mc.samples {
-                    ": INTERRUPTED by Ctrl-C; the statistics are of the flights done"
-                } else {
-                    ""
-                }
+                interrupted_note(mc, st).to_uppercase()
             ),
         ),
         (
@@ -828,11 +833,7 @@ fn console(
         st.flown,
         mc.samples,
         mc.seed,
-        if st.flown < mc.samples {
-            ": interrupted by Ctrl-C, the statistics are of the flights done"
-        } else {
-            ""
-        }
+        interrupted_note(mc, st)
     )];
     lines.push(format!("  ending as the stop says: {}", share(&st.success)));
     if let Some(p) = &st.in_orbit {

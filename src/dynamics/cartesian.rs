@@ -52,11 +52,7 @@ pub const POS: usize = 0;
 /// Index of the velocity's x component; y and z follow.
 pub const VEL: usize = 3;
 
-/// The vector of three components of `y` from index `i`.
-#[inline]
-pub fn vec3(y: &FlightState, i: usize) -> Vector3<f64> {
-    Vector3::new(y[i], y[i + 1], y[i + 2])
-}
+pub use super::rigid_body::vec3;
 
 /// Acceleration relative to the rotating planet at planet-fixed position `r` moving at `v`
 /// under gravity and the specific force `f` (planet-fixed axes): g + f - 2 w x v - w x (w x r).

@@ -64,9 +64,9 @@ pub const MASS: usize = 13;
 /// Index of the path length.
 pub const PATH: usize = 14;
 
-/// A 3-vector of the state from index `i`.
+/// A 3-vector of a state (of any length) from index `i`.
 #[inline]
-pub fn vec3(y: &SixState, i: usize) -> Vector3<f64> {
+pub fn vec3<const N: usize>(y: &nalgebra::SVector<f64, N>, i: usize) -> Vector3<f64> {
     Vector3::new(y[i], y[i + 1], y[i + 2])
 }
 

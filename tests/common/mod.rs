@@ -33,10 +33,16 @@ pub fn ascent_expecting(args: &[&str], code: i32) -> Output {
 /// Start `ascent` in the background and return once it says on stderr that its work has begun
 /// (a line containing `started`); the rest of its stderr is drained behind it.
 pub fn spawn_started(args: &[&str], started: &str) -> std::process::Child {
+    spawn_until(args, started, std::process::Stdio::null())
+}
+
+/// Start `ascent` with its stdout sent to `stdout`, and return once it says `started` on
+/// stderr (the rest drained behind it).
+fn spawn_until(args: &[&str], started: &str, stdout: std::process::Stdio) -> std::process::Child {
     use std::io::BufRead;
     let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
         .args(args)
-        .stdout(std::process::Stdio::null())
+        .stdout(stdout)
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("starts");
@@ -62,23 +68,7 @@ pub fn interrupted_run(
     started: &str,
     delay_ms: u64,
 ) -> (std::process::ExitStatus, String) {
-    use std::io::BufRead;
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(args)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .expect("starts");
-    let mut lines = std::io::BufReader::new(child.stderr.take().expect("stderr"));
-    loop {
-        let mut line = String::new();
-        let n = lines.read_line(&mut line).expect("reads stderr");
-        assert!(n > 0, "ended before `{started}`");
-        if line.contains(started) {
-            break;
-        }
-    }
-    std::thread::spawn(move || std::io::copy(&mut lines, &mut std::io::sink()));
+    let child = spawn_until(args, started, std::process::Stdio::piped());
     std::thread::sleep(std::time::Duration::from_millis(delay_ms));
     let sent = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
@@ -110,4 +100,30 @@ pub fn assert_no_temp_files(dir: &Path) {
         .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
         .collect();
     assert!(stray.is_empty(), "{stray:?}");
+}
+
+/// A scratch directory (unique to `name` and this process) holding `problem` as `p.json` and
+/// the files `extra` names, with their texts.
+pub fn scratch(
+    name: &str,
+    problem: &serde_json::Value,
+    extra: &[(&str, &str)],
+) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ascent_{name}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("p.json"), problem.to_string()).unwrap();
+    for (f, text) in extra {
+        std::fs::write(dir.join(f), text).unwrap();
+    }
+    dir
+}
+
+/// A problem from JSON, loaded and checked as a file is.
+pub fn from_json(name: &str, v: &serde_json::Value) -> ascent::problem::Problem {
+    let dir = scratch(name, v, &[]);
+    let p = ascent::problem::load(&dir.join("p.json"), &[])
+        .expect("valid")
+        .0;
+    std::fs::remove_dir_all(&dir).ok();
+    p
 }
