@@ -49,8 +49,8 @@ impl Terrain {
     pub fn height_m(&self, lat_deg: f64, lon_deg: f64) -> f64 {
         let first = self.longitude_deg[0];
         let lon = first + (lon_deg - first + 180.0).rem_euclid(360.0) - 180.0;
-        let (i, fy) = cell(&self.latitude_deg, lat_deg);
-        let (j, fx) = cell(&self.longitude_deg, lon);
+        let (i, fy) = crate::aero::bracket(&self.latitude_deg, lat_deg);
+        let (j, fx) = crate::aero::bracket(&self.longitude_deg, lon);
         let h = &self.height_m;
         let at = |r: usize, c: usize| h[r][c];
         let (i1, j1) = (
@@ -61,19 +61,6 @@ impl Terrain {
         let high = at(i1, j) * (1.0 - fx) + at(i1, j1) * fx;
         low * (1.0 - fy) + high * fy
     }
-}
-
-/// The cell of `xs` holding `x` and the fraction across it (0 or 1 beyond the ends).
-fn cell(xs: &[f64], x: f64) -> (usize, f64) {
-    let n = xs.len();
-    if n < 2 || x <= xs[0] {
-        return (0, 0.0);
-    }
-    if x >= xs[n - 1] {
-        return (n - 2, 1.0);
-    }
-    let i = xs.partition_point(|&v| v <= x) - 1;
-    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
 }
 
 #[cfg(test)]

@@ -246,6 +246,21 @@ fn pchip_slopes(x: &[f64], y: &[f64]) -> Vec<f64> {
     d
 }
 
+/// The interval of `xs` (increasing) holding `x` and the fraction along it (0 beyond the ends,
+/// at the end's index: held).
+#[inline]
+pub fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
+    let n = xs.len();
+    if n < 2 || x <= xs[0] {
+        return (0, 0.0);
+    }
+    if x >= xs[n - 1] {
+        return (n - 1, 0.0);
+    }
+    let i = xs.partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
+    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
+}
+
 /// y(x) from a piecewise-linear table, held at the end values outside it; 0 for an empty table.
 #[inline]
 pub fn interpolate_clamped(xs: &[f64], ys: &[f64], x: f64) -> f64 {

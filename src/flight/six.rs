@@ -19,6 +19,7 @@
 //! - On the launch rail only the force along it acts and the attitude is held in ECEF.
 
 use super::model::{Config, Forces, Model, ModelError};
+use crate::aero::bracket;
 use crate::atmosphere::Atmosphere;
 use crate::dynamics::cartesian;
 use crate::dynamics::frames::{self, Cartesian, LocalHorizon};
@@ -136,19 +137,6 @@ impl NormalTable {
         let hi = t.get(i + 1).map_or(lo, |r| row(r));
         lo + wm * (hi - lo)
     }
-}
-
-/// The interval of `xs` holding `x` and the fraction along it (0 beyond the ends: held).
-fn bracket(xs: &[f64], x: f64) -> (usize, f64) {
-    let n = xs.len();
-    if n < 2 || x <= xs[0] {
-        return (0, 0.0);
-    }
-    if x >= xs[n - 1] {
-        return (n - 1, 0.0);
-    }
-    let i = xs.partition_point(|&v| v <= x).clamp(1, n - 1) - 1;
-    (i, (x - xs[i]) / (xs[i + 1] - xs[i]))
 }
 
 impl Aero6 {
