@@ -131,8 +131,8 @@ fn powered_ascent_agrees_with_the_cartesian_formulation() {
     let (model, cfg, y0) = sustainer_burning(&p, 500.0, 75.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();
-    assert!(d < 1.0, "powered ascent differs by {d} m");
-    assert!(d < 1e-2, "and in fact by far less: {d} m");
+    // Measured 1.4e-6 m (the tolerance sits within 10x of it).
+    assert!(d < 1e-5, "powered ascent differs by {d} m");
 }
 
 #[test]
@@ -146,7 +146,8 @@ fn thrust_off_the_velocity_agrees_with_the_cartesian_formulation() {
     let (model, cfg, y0) = sustainer_burning(&p, 500.0, 60.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();
-    assert!(d < 1e-2, "thrust at epsilon, mu: {d} m");
+    // Measured 3.9e-7 m.
+    assert!(d < 3e-6, "thrust at epsilon, mu: {d} m");
 }
 
 #[test]
@@ -162,7 +163,8 @@ fn powered_ascent_in_a_wind_agrees_with_the_cartesian_formulation() {
     let (model, cfg, y0) = sustainer_burning(&p, 300.0, 75.0);
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 1.0, 46.0);
     let d = (r_s - r_c).norm();
-    assert!(d < 1e-2, "powered ascent in wind differs by {d} m");
+    // Measured 3.8e-6 m.
+    assert!(d < 3e-5, "powered ascent in wind differs by {d} m");
 }
 
 #[test]
@@ -171,7 +173,8 @@ fn coasting_orbit_agrees_with_the_cartesian_formulation() {
     let (model, cfg, y0) = Model::new(&p).expect("model");
     let (r_s, r_c) = fly_both(&model, &cfg, y0, 0.0, 2.0 * 5_550.0);
     let d = (r_s - r_c).norm();
-    assert!(d < 1.0, "two orbits differ by {d} m");
+    // Measured 1.16e-4 m after two revolutions.
+    assert!(d < 1e-3, "two orbits differ by {d} m");
 }
 
 /// Inertial energy v^2/2 - U and the polar angular momentum (r x v)_z: both conserved by an
@@ -205,13 +208,14 @@ fn energy_and_polar_angular_momentum_are_conserved_over_ten_orbits() {
     .expect("ok");
     let (e0, h0) = invariants(&model, 0.0, &y0);
     let (e1, h1) = invariants(&model, out.t, &out.y);
+    // Measured 1.6e-14 (energy) and 1.8e-13 (h_z) over ten revolutions at rtol 1e-12.
     assert!(
-        ((e1 - e0) / e0).abs() < 1e-9,
+        ((e1 - e0) / e0).abs() < 1e-13,
         "energy drift {}",
         (e1 - e0) / e0
     );
     assert!(
-        ((h1 - h0) / h0).abs() < 1e-9,
+        ((h1 - h0) / h0).abs() < 1e-12,
         "h_z drift {}",
         (h1 - h0) / h0
     );

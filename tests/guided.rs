@@ -248,21 +248,25 @@ fn the_delta3_optimum_reaches_its_orbit_and_mass() {
     assert_eq!(o["status"], "converged", "{}", o["reason"]);
     assert_eq!(o["verified"], true);
     let mass = o["objective"]["value"].as_f64().expect("objective");
-    // Betts' collocation optimum is 7,529.712 kg; the target is within 0.5 % of it.
-    assert!((7490.0..7529.72).contains(&mass), "{mass}");
+    // Betts' collocation optimum is 7,529.712 kg (his problem, not this file's bounds); the
+    // optimum must come within 0.4 % of it from below (7,501.77 kg measured: 28 kg short, at
+    // least 13 of them the file's bounds, README).
+    assert!((7_499.6..7_529.72).contains(&mass), "{mass}");
     // Re-fly the optimum at a 1,000 times tighter tolerance.
     let mut v = read_json(&out.join("problem_optimised.json"));
     v["integrator"]["rtol"] = json!(1e-12);
     let f = fly(&v);
     let e = f.event("insertion").expect("insertion");
     let m = e.state[spherical::MASS];
-    assert!((m - mass).abs() < 0.01, "{m} vs {mass}");
+    // Measured 1.3e-10 kg apart.
+    assert!((m - mass).abs() < 1e-6, "{m} vs {mass}");
     let (r, vel) = inertial_at(&f, "insertion");
     let (a, ecc, i, raan, w) = elements([r.x, r.y, r.z], [vel.x, vel.y, vel.z], 3.986012e14);
-    assert!((a / 24_361_140.0 - 1.0).abs() < 1e-3, "a {a}");
-    assert!((ecc - 0.7308).abs() < 1e-3, "e {ecc}");
+    // Betts' target orbit; measured 2.2 mm in a, 3e-11 in e, 3e-8 deg in the angles.
+    assert!((a - 24_361_140.0).abs() < 0.02, "a {a}");
+    assert!((ecc - 0.7308).abs() < 1e-9, "e {ecc}");
     for (name, x, target) in [("i", i, 28.5), ("RAAN", raan, 269.8), ("w", w, 130.5)] {
-        assert!((x - target).abs() < 0.05, "{name} {x} vs {target}");
+        assert!((x - target).abs() < 1e-6, "{name} {x} vs {target}");
     }
 }
 

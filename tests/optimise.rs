@@ -27,7 +27,10 @@ fn the_aerobee_reconstruction_fits_the_elevation() {
     let e = opt["design"]["launch.elevation_deg"]
         .as_f64()
         .expect("elevation");
-    assert!((75.0..=89.0).contains(&e), "{e}");
+    // Between the elevation whose flight matches the reference apogee (about 80.7 deg) and the
+    // one that matches its time (about 82 deg): docs/sources/aerobee150a_reference_runs.md, an
+    // independent implementation (the variable's own bounds are 75 to 89 deg).
+    assert!((80.5..=82.2).contains(&e), "{e}");
     let s = read_json(&out.join("summary.json"));
     let h = s["apogee_altitude_m"].as_f64().expect("apogee");
     let t = s["apogee_time_s"].as_f64().expect("time");

@@ -52,8 +52,9 @@ fn rk4_at_a_small_step_agrees_with_dormand_prince() {
     rk.integrator.step_s = 0.01;
     let (h_dp, t_dp) = apogee(&dp);
     let (h_rk, t_rk) = apogee(&rk);
-    assert!(((h_rk - h_dp) / h_dp).abs() < 1e-3, "{h_rk} vs {h_dp}");
-    assert!(((t_rk - t_dp) / t_dp).abs() < 1e-3, "{t_rk} vs {t_dp}");
+    // Measured 1.6e-8 (apogee) and 6.7e-9 (its time) relative.
+    assert!(((h_rk - h_dp) / h_dp).abs() < 1e-7, "{h_rk} vs {h_dp}");
+    assert!(((t_rk - t_dp) / t_dp).abs() < 5e-8, "{t_rk} vs {t_dp}");
 }
 
 /// docs/sources/aerobee150a_reference_runs.md: an independent implementation of the same models,
