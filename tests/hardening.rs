@@ -188,6 +188,21 @@ fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
     let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");
     let rows = text.lines().count() - 1;
     assert!((1..30).contains(&rows), "{rows} rows");
-    assert!(text.contains("interrupted") || rows < 30);
+    // Each row is a point the sweep reached: a finished status, and at most one a thread (the
+    // points under way at the Ctrl-C) `interrupted`.
+    let header: Vec<&str> = text.lines().next().expect("header").split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "status")
+        .expect("a status column");
+    let statuses: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).expect("a status"))
+        .collect();
+    assert!(statuses.iter().all(|s| !s.is_empty()), "{statuses:?}");
+    let cut = statuses.iter().filter(|s| **s == "interrupted").count();
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert!(cut <= threads, "{statuses:?}");
     assert!(out.join("pareto.png").exists());
 }
