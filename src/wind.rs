@@ -11,7 +11,7 @@
 //! - Above [`FADE_START_M`] the wind fades smoothly (C1) to nothing at [`CEILING_M`]: no profile is
 //!   measured there, and above it the air-relative direction would steer a vehicle that flies
 //!   along its velocity without any air to turn it.
-//! - Altitudes are geodetic heights above the model's surface, m.
+//! - Altitudes are the flight's: along the geocentric radius above the model's surface, m.
 
 pub mod change;
 

@@ -4,7 +4,7 @@
 #   sbatch --array=0-(N-1) deploy/slurm/array.sbatch COMMAND PROBLEM.json SHARD_DIR [ARGS...]
 #
 # COMMAND is `montecarlo` (or any batch command taking --shard); ARGS are passed on (--samples,
-# --seed, --set ...). Each task writes SHARD_DIR/shard-K-of-N.json atomically: a task killed
+# --seed, --set ...). Each task writes SHARD_DIR/shard-KKKKK-of-NNNNN.json (zero-padded) atomically: a task killed
 # half-way leaves no file, and re-running one task replaces only its own file.
 #SBATCH --job-name=ascent-shard
 #SBATCH --cpus-per-task=2

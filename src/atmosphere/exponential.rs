@@ -1,5 +1,5 @@
 //! An isothermal exponential atmosphere, rho = rho0 exp(-h / H): the benchmark model of launch
-//! trajectory optimisation (Betts' Delta III, `../shared/data/delta3.md`).
+//! trajectory optimisation (Betts' Delta III, `problems/delta3.json`).
 //!
 //! Only the density is given by such benchmarks. The pressure and temperature that go with it
 //! are those of an isothermal column in hydrostatic balance under constant gravity g0: dp/dh =

@@ -29,7 +29,7 @@ fn read_shard_files(dir: &Path) -> Result<Vec<(String, String)>, CommandError> {
     files.sort();
     if files.is_empty() {
         return Err(CommandError::Input(format!(
-            "{}: no shard files (shard-K-of-N.json, written by --shard K/N)",
+            "{}: no shard files (shard-KKKKK-of-NNNNN.json, written by --shard K/N)",
             dir.display()
         )));
     }
