@@ -136,14 +136,30 @@ fn settings_beyond_the_launcher_are_refused() {
     );
 }
 
-/// The committed leo_cubesat optimum: an unguided orbital launcher.
+/// The leo_cubesat optimum, optimised here once for the whole test binary (not read from the
+/// committed `results/`, which a regression there would move with it): its
+/// `problem_optimised.json`.
+fn leo_optimum_file() -> &'static Path {
+    static FILE: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
+    FILE.get_or_init(|| {
+        let dir = std::env::temp_dir().join(format!("ascent_ww_leo_{}", std::process::id()));
+        let out = dir.join("opt");
+        ascent_expecting(
+            &[
+                "optimise",
+                "problems/leo_cubesat.json",
+                "--out",
+                out.to_str().expect("p"),
+            ],
+            0,
+        );
+        out.join("problem_optimised.json")
+    })
+}
+
+/// The leo_cubesat optimum: an unguided orbital launcher.
 fn leo_optimum() -> problem::Problem {
-    problem::load(
-        Path::new("results/leo_cubesat/optimise/problem_optimised.json"),
-        &[],
-    )
-    .expect("loads")
-    .0
+    problem::load(leo_optimum_file(), &[]).expect("loads").0
 }
 
 /// The insertion perigee altitude (m) and inclination of date (deg) of `p` flown at (`e`, `a`)
@@ -216,7 +232,7 @@ fn an_orbital_correction_beyond_the_launcher_is_refused() {
     let out = dir.path().join("w");
     let o = ascent(&[
         "windweight",
-        "results/leo_cubesat/optimise/problem_optimised.json",
+        leo_optimum_file().to_str().expect("p"),
         "--wind",
         "problems/winds/example_sounding.csv",
         "--out",
