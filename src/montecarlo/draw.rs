@@ -62,6 +62,13 @@ mod tests {
         // Pinned: a change of generator, seeding or key would change every committed result.
         let mut a = stream(1, 0, "launch.elevation_deg");
         let first = a.next_u64();
+        // The first three words, computed apart by a 30-line ChaCha8 written from Bernstein's
+        // description (docs/sources/chacha8_check.py; it gives ChaCha20's published keystream
+        // 0xade0b876 for the zero key): SHA-256 of the key, then the block function's words,
+        // low word first.
+        assert_eq!(first, 0xe3c8_3abd_5ad6_6c19);
+        assert_eq!(a.next_u64(), 0x2466_3f2b_e869_5823);
+        assert_eq!(a.next_u64(), 0x7abc_8f1c_bbaa_2a56);
         let mut b = stream(1, 0, "launch.elevation_deg");
         assert_eq!(b.next_u64(), first);
         assert_ne!(stream(1, 1, "launch.elevation_deg").next_u64(), first);
