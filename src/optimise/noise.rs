@@ -141,7 +141,8 @@ pub struct ProbeResult {
 pub fn probe(nlp: &dyn Nlp, z: &[f64], h: &[f64], seed: u64) -> ProbeResult {
     use rand::{Rng, SeedableRng};
     let scaling = Scaling::of(nlp);
-    let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+    // ChaCha8, stable across versions (see optimise::swarm).
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let n = z.len();
     // Moré & Wild's direction is uniform on the sphere; signs of equal size keep every variable's
     // spacing at its own difference step, which is the scale the optimiser resolves.

@@ -13,7 +13,8 @@
 use super::nlp::{EvalError, Kind, Nlp, Point, Scaling};
 use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::particleswarm::ParticleSwarm;
-use rand::{rngs::StdRng, SeedableRng};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
@@ -115,7 +116,9 @@ pub fn swarm(nlp: &dyn Nlp, options: SwarmOptions) -> Result<SwarmResult, Error>
         failure: &failure,
     };
     let solver = ParticleSwarm::new((vec![0.0; n], vec![1.0; n]), options.particles.max(2))
-        .with_rng_generator(StdRng::seed_from_u64(options.seed));
+        // ChaCha8: a generator whose output for a seed is fixed by its algorithm (StdRng's may change
+        // with the rand version, and every swarm result with it).
+        .with_rng_generator(ChaCha8Rng::seed_from_u64(options.seed));
     let res = Executor::new(problem, solver)
         .configure(|s| s.max_iters(options.iterations))
         .run()?;
