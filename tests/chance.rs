@@ -231,3 +231,62 @@ fn a_sweep_over_the_required_probability_verifies_every_point() {
     assert!(num(&rows[0], objective) > num(&rows[1], objective));
     assert!(out.join("payload_probability.png").exists());
 }
+
+/// A target no design can meet: the Aerobee's impact range inside a 30 km window 90 % of the
+/// time, over a spread of about 110 km. The run first maximises the share itself (the most
+/// probable design phase) and ends `infeasible` there, in a few iterations, with the share it
+/// reached; that share is the best a brute-force scan of the elevation finds on the same 60
+/// samples (flown by `montecarlo`, its own code path), to within what the smoothing gives away.
+#[test]
+fn an_unreachable_probability_ends_infeasible_at_the_most_probable_design() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = problem(dir.path());
+    let mut v = read_json(&file);
+    v["montecarlo"]["requirements"] = serde_json::json!([
+        {"quantity": "impact_downrange_m", "op": ">=", "value": 300000.0},
+        {"quantity": "impact_downrange_m", "op": "<=", "value": 330000.0}
+    ]);
+    v["optimise"]["constraints"] = serde_json::json!([
+        {"quantity": "montecarlo.requirements_met", "op": ">=", "value": 0.9, "samples": 60}
+    ]);
+    let window = dir.path().join("window.json");
+    std::fs::write(&window, serde_json::to_string_pretty(&v).expect("s")).expect("w");
+    let o = optimise(&window, &[], &dir.path().join("o"), 1);
+    assert_eq!(o["status"], "infeasible", "{}", o["reason"]);
+    let p = &o["most_probable"];
+    assert_eq!(p["reached"], false);
+    assert!(p["iterations"].as_u64() < Some(20), "{p}");
+    let reason = o["reason"].as_str().expect("r");
+    assert!(reason.contains("no design found meets"), "{reason}");
+    let met = p["met_share"].as_f64().expect("met");
+    // The scan: the share of the same 60 flights in the window, every 0.05 deg.
+    let mut best: f64 = 0.0;
+    for k in 0..=280 {
+        let el = 75.0 + 0.05 * f64::from(k);
+        let out = dir.path().join("scan");
+        ascent_expecting(
+            &[
+                "montecarlo",
+                window.to_str().expect("p"),
+                "--samples",
+                "60",
+                "--set",
+                &format!("launch.elevation_deg={el}"),
+                "--out",
+                out.to_str().expect("p"),
+            ],
+            0,
+        );
+        let s = read_json(&out.join("statistics.json"));
+        best = best.max(s["meets_requirements"]["estimate"].as_f64().expect("share"));
+    }
+    eprintln!("most probable design: {met} of the samples; the scan's best {best}");
+    assert!(best < 0.9 && best > 0.2, "{best}");
+    // Achieved: 34 of 60 against the scan's 33 (a 0.05 deg grid can step over the best
+    // elevation's narrow window); never below the scan, at most two samples above it.
+    let gained = (met - best) * 60.0;
+    assert!(
+        (-1e-9..=2.0 + 1e-9).contains(&gained),
+        "{met} against the scan's {best}"
+    );
+}

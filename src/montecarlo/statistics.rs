@@ -76,6 +76,37 @@ pub fn harrell_davis(sorted: &[f64], q: f64) -> f64 {
     sum
 }
 
+/// The share of a distribution above `threshold`, as the Harrell-Davis quantile sees it: 1 - a
+/// where the estimate of the a-quantile equals `threshold` (the estimate rises with a, so this
+/// is one root, found by bisection to 1e-13). It is the inverse of [`harrell_davis`], smooth in
+/// the values under common random numbers where the count of values above `threshold` is a step
+/// function; the chance constraint `harrell_davis(m, 100 (1 - p)) >= 0` holds exactly where
+/// `harrell_davis_share(m, 0) >= p`. Searched over a in [1e-9, 1 - 1e-9]: 1 - 1e-9 when even the
+/// lowest quantile is above `threshold`, 1e-9 when even the highest is below; NaN for no values.
+pub fn harrell_davis_share(sorted: &[f64], threshold: f64) -> f64 {
+    const EDGE: f64 = 1e-9;
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let q = |a: f64| harrell_davis(sorted, 100.0 * a) - threshold;
+    let (mut lo, mut hi) = (EDGE, 1.0 - EDGE);
+    if q(lo) >= 0.0 {
+        return 1.0 - lo;
+    }
+    if q(hi) < 0.0 {
+        return 1.0 - hi;
+    }
+    while hi - lo > 1e-13 {
+        let mid = 0.5 * (lo + hi);
+        if q(mid) < 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    1.0 - 0.5 * (lo + hi)
+}
+
 /// The moments of the finite values; `None` if there are none.
 pub fn moments(values: &[f64]) -> Option<Moments> {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
@@ -473,6 +504,30 @@ mod tests {
             "{}",
             harrell_davis(&z, 5.0)
         );
+    }
+
+    #[test]
+    fn harrell_davis_share_inverts_the_quantile_and_matches_the_normal_tail() {
+        // 2,001 evenly spaced normal quantiles: the share above 1.281552 (the 90th percentile
+        // of the standard normal, Abramowitz & Stegun 26.2) is 0.1, above 0 one half.
+        let n = 2001;
+        let z: Vec<f64> = (1..=n)
+            .map(|i| {
+                let u = i as f64 / (n + 1) as f64;
+                statrs::function::erf::erf_inv(2.0 * u - 1.0) * std::f64::consts::SQRT_2
+            })
+            .collect();
+        let tail = harrell_davis_share(&z, 1.281_552);
+        assert!((tail - 0.1).abs() < 5e-4, "{tail}");
+        assert!((harrell_davis_share(&z, 0.0) - 0.5).abs() < 1e-9);
+        // The inverse of the quantile, to the bisection's tolerance.
+        let v: Vec<f64> = [-3.0, -1.0, -0.5, 0.2, 0.4, 1.0, 2.5].to_vec();
+        let share = harrell_davis_share(&v, 0.1);
+        let back = harrell_davis(&v, 100.0 * (1.0 - share));
+        assert!((back - 0.1).abs() < 1e-11, "{back}");
+        // Every value above or below: the ends of the search.
+        assert!(harrell_davis_share(&v, -10.0) > 1.0 - 2e-9);
+        assert!(harrell_davis_share(&v, 10.0) < 2e-9);
     }
 
     #[test]

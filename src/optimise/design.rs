@@ -38,6 +38,9 @@ pub struct Measured {
     pub constraint_values: Vec<f64>,
     /// Each constraint in its scaled, optimiser form (<= 0 or = 0).
     pub scaled: Vec<f64>,
+    /// The joint probability constraint's share as its quantile sees it (the smooth share the
+    /// most-probable-design phase maximises), when the program has one.
+    pub chance_share: Option<f64>,
 }
 
 /// The design problem.
@@ -428,6 +431,7 @@ impl DesignProblem {
             objective_value,
             constraint_values: values,
             scaled,
+            chance_share: None,
         })
     }
 
@@ -579,6 +583,9 @@ impl DesignProblem {
         let quantile = crate::montecarlo::statistics::harrell_davis(&margins, pct);
         m.constraint_values[ci] = met as f64 / margins.len().max(1) as f64;
         m.scaled[ci] = -quantile;
+        m.chance_share = Some(crate::montecarlo::statistics::harrell_davis_share(
+            &margins, 0.0,
+        ));
     }
 
     /// The chance constraints' quantities in dispersed flight `i` of design `x` (`None`: the
@@ -629,6 +636,34 @@ impl DesignProblem {
         self.chance.as_ref().map_or(0, |c| c.offsets.len())
     }
 
+    /// One evaluation, as the optimisers count it: design `x` flown, measured, and its chance
+    /// constraints applied over its dispersed flights.
+    pub fn evaluate_measured(&self, x: &[f64]) -> Result<Measured, EvalError> {
+        if self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
+            return Err(EvalError("stopped from outside (Ctrl-C)".into()));
+        }
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
+        if let Some(p) = &self.progress {
+            p.inc(1);
+        }
+        self.with_design(x, |v| {
+            let (f, s) = self.fly_value(v, x, self.tolerance_factor, false)?;
+            let mut m = self.measure(&f, &s, v)?;
+            self.apply_chance(x, self.tolerance_factor, &mut m)?;
+            Ok(m)
+        })
+    }
+
+    /// The joint probability constraint (`montecarlo.requirements_met`): its index among the
+    /// constraints and the share its design samples must reach (the target, backed off).
+    pub fn joint(&self) -> Option<(usize, f64)> {
+        let ch = self.chance.as_ref()?;
+        ch.constraints
+            .iter()
+            .find(|&&(ci, _, _)| self.constraints[ci].quantity == REQUIREMENTS_MET)
+            .map(|&(ci, pct, _)| (ci, 1.0 - pct / 100.0))
+    }
+
     /// A copy that flies at a different tolerance (for verification).
     pub fn set_tolerance_factor(&mut self, factor: f64) {
         self.tolerance_factor = factor;
@@ -646,21 +681,9 @@ impl Nlp for DesignProblem {
         &self.kinds
     }
     fn evaluate(&self, x: &[f64]) -> Result<Point, EvalError> {
-        if self.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
-            return Err(EvalError("stopped from outside (Ctrl-C)".into()));
-        }
-        self.evaluations.fetch_add(1, Ordering::Relaxed);
-        if let Some(p) = &self.progress {
-            p.inc(1);
-        }
-        self.with_design(x, |v| {
-            let (f, s) = self.fly_value(v, x, self.tolerance_factor, false)?;
-            let mut m = self.measure(&f, &s, v)?;
-            self.apply_chance(x, self.tolerance_factor, &mut m)?;
-            Ok(Point {
-                f: m.objective,
-                c: m.scaled,
-            })
+        self.evaluate_measured(x).map(|m| Point {
+            f: m.objective,
+            c: m.scaled,
         })
     }
 }

@@ -1,7 +1,10 @@
 //! One optimisation run: the start, the swarm (for a global start), the noise probe, the SQP, the
 //! verification of the optimum, and the record of it all (`optimum.json`, `history.csv`).
 
+mod probable;
 mod record;
+
+pub use probable::MostProbableRecord;
 
 pub use record::*;
 
@@ -176,6 +179,12 @@ pub fn run(
         ending.swarm = Some(record);
     }
     if setup.uses_sqp() && !interrupted() {
+        if let Some(best) = probable::stage(design, &setup, &z, stop, &mut ending) {
+            z = best;
+        }
+    }
+    let unreachable = ending.most_probable.as_ref().is_some_and(|p| !p.reached);
+    if setup.uses_sqp() && !interrupted() && !unreachable {
         let probe = noise::probe(design, &z, &setup.steps, setup.seed);
         ending.noise = Some(noise_record(design, &probe, "the SQP's start"));
         let r = sqp_stage(design, &setup, &z, noise_levels(&probe), stop, &mut ending);
@@ -200,6 +209,7 @@ struct Ending {
     rows: Vec<HistoryRow>,
     start_failure: Option<String>,
     interrupted: bool,
+    most_probable: Option<MostProbableRecord>,
 }
 
 impl Ending {
@@ -396,6 +406,19 @@ fn status_of(
         return ("evaluation_failed".into(), None, None, reason.clone());
     }
     let ctol = setup.spec.sqp.constraint_tolerance;
+    if let Some(p) = ending.most_probable.as_ref().filter(|p| !p.reached) {
+        let status = if ending.interrupted {
+            "interrupted"
+        } else {
+            "infeasible"
+        };
+        return (
+            status.into(),
+            Some(p.sqp_status.clone()),
+            None,
+            p.reason.clone(),
+        );
+    }
     let Some(r) = &ending.sqp else {
         let swarm_error = ending.swarm.as_ref().and_then(|s| s.error.clone());
         return match (ending.interrupted, swarm_error, verified) {
@@ -567,7 +590,10 @@ fn finish(design: &DesignProblem, setup: &Setup, x: Vec<f64>, ending: Ending) ->
                 complementarity: None,
             },
             vec![0.0; design.constraints.len()],
-            ending.swarm.as_ref().map_or(0, |s| s.generations as usize),
+            match (&ending.most_probable, &ending.swarm) {
+                (Some(p), _) => p.iterations,
+                (None, s) => s.as_ref().map_or(0, |s| s.generations as usize),
+            },
         ),
     };
     let success =
@@ -608,6 +634,7 @@ fn finish(design: &DesignProblem, setup: &Setup, x: Vec<f64>, ending: Ending) ->
         kkt,
         verification,
         chance: None,
+        most_probable: ending.most_probable.clone(),
         overrides: Vec::new(),
     };
     Outcome {

@@ -51,6 +51,9 @@ pub struct Optimum {
     /// The independent Monte Carlo that verified a chance-constrained optimum.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub chance: Option<ChanceRecord>,
+    /// The most probable design phase, when the start missed a joint probability constraint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub most_probable: Option<super::MostProbableRecord>,
     /// The `--set` overrides the run was made with (none: the file as written).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub overrides: Vec<crate::flight::summary::Setting>,
@@ -266,7 +269,7 @@ pub struct Verification {
 }
 
 /// Numbers written by serde_json, where NaN becomes `null`, read back (null as NaN).
-mod nan {
+pub(super) mod nan {
     use serde::{Deserialize, Deserializer};
     use std::collections::BTreeMap;
 
