@@ -290,3 +290,74 @@ fn an_unreachable_probability_ends_infeasible_at_the_most_probable_design() {
         "{met} against the scan's {best}"
     );
 }
+
+/// A quantity some dispersed flights lack misses only the constraints on it. At 6 kg on
+/// leo_cubesat_robust's trajectory, 12 of the first 40 dispersed flights have no lowest altitude
+/// (their orbit does not last a revolution): the joint constraint on a lasting orbit counts them
+/// as misses, and the 95th percentile of max q is that of all 40 flights, as `montecarlo` (its
+/// own code path) flies them. Before, such a flight failed every chance constraint: its max q
+/// counted as a whole scale over the limit.
+#[test]
+fn a_quantity_a_flight_lacks_misses_only_its_own_constraint() {
+    let mut v = read_json(Path::new("problems/leo_cubesat_robust.json"));
+    v["montecarlo"]["requirements"] = serde_json::json!([
+        {"quantity": "insertion.lowest_altitude_m", "op": ">=", "value": 150000.0}
+    ]);
+    v["optimise"]["variables"] = serde_json::json!([
+        {"path": "vehicle.payload_mass_kg", "lower": 0.1, "upper": 20.0}
+    ]);
+    v["optimise"]["constraints"] = serde_json::json!([
+        {"quantity": "montecarlo.requirements_met", "op": ">=", "value": 0.5, "samples": 40},
+        {"quantity": "max_dynamic_pressure_pa", "op": "<=", "value": 300000.0,
+         "percentile": 95.0, "samples": 40}
+    ]);
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = dir.path().join("lasting.json");
+    std::fs::write(&file, serde_json::to_string_pretty(&v).expect("s")).expect("w");
+    let spec: ascent::optimise::spec::OptimiseSpec =
+        serde_json::from_value(v["optimise"].clone()).expect("spec");
+    let design = ascent::optimise::design::DesignProblem::new(
+        v.clone(),
+        ascent::problem::Source::named("lasting"),
+        &spec,
+    )
+    .expect("design");
+    let m = design.evaluate_measured(&[6.0]).expect("flies");
+    let mc = dir.path().join("mc");
+    ascent_expecting(
+        &[
+            "montecarlo",
+            file.to_str().expect("p"),
+            "--samples",
+            "40",
+            "--set",
+            "vehicle.payload_mass_kg=6",
+            "--out",
+            mc.to_str().expect("p"),
+        ],
+        0,
+    );
+    let mut r = csv::Reader::from_path(mc.join("samples.csv")).expect("csv");
+    let h = r.headers().expect("h").clone();
+    let col = |name: &str| h.iter().position(|x| x == name).expect(name);
+    let (lowest, q) = (
+        col("insertion.lowest_altitude_m"),
+        col("max_dynamic_pressure_pa"),
+    );
+    let rows: Vec<csv::StringRecord> = r.records().map(|x| x.expect("row")).collect();
+    let lacking = rows.iter().filter(|r| r[lowest].is_empty()).count();
+    let lasting = rows
+        .iter()
+        .filter(|r| r[lowest].parse::<f64>().is_ok_and(|h| h >= 150_000.0))
+        .count();
+    assert!(lacking >= 5, "{lacking} flights without a lowest altitude");
+    assert_eq!(m.constraint_values[0], lasting as f64 / 40.0);
+    let mut qs: Vec<f64> = rows.iter().map(|r| r[q].parse().expect("q")).collect();
+    qs.sort_by(f64::total_cmp);
+    let hd = ascent::montecarlo::statistics::harrell_davis(&qs, 95.0);
+    assert!(
+        (m.constraint_values[1] - hd).abs() < 1e-6 * hd,
+        "{} against {hd}",
+        m.constraint_values[1]
+    );
+}

@@ -523,6 +523,7 @@ impl DesignProblem {
                 .iter()
                 .take(count)
                 .filter_map(|(_, v)| v.as_ref().map(|v| v[k]))
+                .filter(|q| !q.is_nan())
                 .collect();
             let failed = count.min(n) - q.len();
             let Some(worst) = (match c.op {
@@ -573,7 +574,15 @@ impl DesignProblem {
                     ch.requirements
                         .iter()
                         .enumerate()
-                        .map(|(r, req)| req.margin(v[first + r]))
+                        .map(|(r, req)| {
+                            // A requirement's quantity the flight lacks: missed by a scale.
+                            let m = req.margin(v[first + r]);
+                            if m.is_nan() {
+                                -1.0
+                            } else {
+                                m
+                            }
+                        })
                         .fold(f64::INFINITY, f64::min)
                 })
             })
@@ -615,17 +624,22 @@ impl DesignProblem {
                     return None;
                 }
                 let sv = serde_json::to_value(&s).ok()?;
-                ch.constraints
+                let values = ch
+                    .constraints
                     .iter()
                     .map(|&(ci, _, _)| &self.constraints[ci])
                     .chain(&ch.requirements)
                     .map(|c| {
                         if c.quantity == REQUIREMENTS_MET {
-                            return Some(f64::NAN);
+                            return f64::NAN;
                         }
-                        quantity(&sv, v, &c.quantity).map(|q| near(&c.quantity, q, c.value))
+                        // A quantity the flight lacks (no lowest altitude for an orbit that
+                        // does not last) misses its constraint, not the flight's others.
+                        quantity(&sv, v, &c.quantity)
+                            .map_or(f64::NAN, |q| near(&c.quantity, q, c.value))
                     })
-                    .collect::<Option<Vec<f64>>>()
+                    .collect();
+                Some(values)
             })
             .ok()
             .flatten()
