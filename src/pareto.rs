@@ -39,8 +39,7 @@ pub struct Point {
 impl Point {
     /// Converged (or a completed swarm) and verified.
     pub fn ok(&self) -> bool {
-        self.optimum.verified
-            && (self.optimum.status == "converged" || self.optimum.status == "swarm_completed")
+        self.optimum.verified && self.optimum.status.is_answer()
     }
 }
 
@@ -105,7 +104,7 @@ fn optimise_point(
     };
     let mut attempts = vec![format!("{label}: {}", first.status)];
     let (mut optimum, mut start) = (first, label);
-    let converged = |o: &Optimum| o.verified && o.status == "converged";
+    let converged = |o: &Optimum| o.verified && o.status == run::RunStatus::Converged;
     let interrupted = stop.is_some_and(|s| s.load(Ordering::Relaxed));
     if warm.is_some() && !warm_only && !converged(&optimum) && !interrupted {
         let global = attempt(MethodChoice::Auto, None)?;

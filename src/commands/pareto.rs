@@ -228,7 +228,7 @@ fn csv_bytes(
             row.push(cell(&|c| c.in_orbit.as_ref().map(|p| p.estimate)));
         }
         row.extend([
-            o.status.clone(),
+            o.status.to_string(),
             o.verified.to_string(),
             p.non_dominated.to_string(),
             p.start.clone(),

@@ -401,42 +401,37 @@ fn status_of(
     ending: &Ending,
     verified: bool,
     violation: Option<f64>,
-) -> (String, Option<String>, Option<String>, String) {
+) -> (RunStatus, Option<String>, Option<String>, String) {
     if let Some(reason) = &ending.start_failure {
-        return ("evaluation_failed".into(), None, None, reason.clone());
+        return (RunStatus::EvaluationFailed, None, None, reason.clone());
     }
     let ctol = setup.spec.sqp.constraint_tolerance;
     if let Some(p) = ending.most_probable.as_ref().filter(|p| !p.reached) {
         let status = if ending.interrupted {
-            "interrupted"
+            RunStatus::Interrupted
         } else {
-            "infeasible"
+            RunStatus::Infeasible
         };
-        return (
-            status.into(),
-            Some(p.sqp_status.clone()),
-            None,
-            p.reason.clone(),
-        );
+        return (status, Some(p.sqp_status.clone()), None, p.reason.clone());
     }
     let Some(r) = &ending.sqp else {
         let swarm_error = ending.swarm.as_ref().and_then(|s| s.error.clone());
         return match (ending.interrupted, swarm_error, verified) {
             (true, _, _) => (
-                "interrupted".into(),
+                RunStatus::Interrupted,
                 None,
                 None,
                 "stopped from outside".into(),
             ),
-            (_, Some(e), _) => ("swarm_failed".into(), None, None, e),
+            (_, Some(e), _) => (RunStatus::SwarmFailed, None, None, e),
             (_, None, true) => (
-                "swarm_completed".into(),
+                RunStatus::SwarmCompleted,
                 None,
                 None,
                 "the swarm ran its generations; a swarm has no optimality test".into(),
             ),
             (_, None, false) => (
-                "unverified".into(),
+                RunStatus::Unverified,
                 None,
                 None,
                 "the swarm's best does not agree with its re-flight 100 times tighter".into(),
@@ -450,15 +445,15 @@ fn status_of(
     };
     let infeasible = violation.is_some_and(|v| v > ctol);
     let status = if ending.interrupted || r.status == SqpStatus::Interrupted {
-        "interrupted"
+        RunStatus::Interrupted
     } else if r.status == SqpStatus::Converged && !verified {
-        "unverified"
+        RunStatus::Unverified
     } else if r.status != SqpStatus::Converged && infeasible {
-        "infeasible"
+        RunStatus::Infeasible
     } else {
-        r.status.as_str()
+        RunStatus::of_sqp(r.status)
     };
-    let reason = if status == "unverified" {
+    let reason = if status == RunStatus::Unverified {
         format!(
             "{}; but the optimum does not agree with its re-flight 100 times tighter",
             r.reason
@@ -466,7 +461,7 @@ fn status_of(
     } else {
         r.reason.clone()
     };
-    (status.into(), sqp_status, stalled_by, reason)
+    (status, sqp_status, stalled_by, reason)
 }
 
 /// The objective's record and the fit's terms at the optimum.
@@ -596,9 +591,8 @@ fn finish(design: &DesignProblem, setup: &Setup, x: Vec<f64>, ending: Ending) ->
             },
         ),
     };
-    let success =
-        verified && !ending.interrupted && (status == "converged" || status == "swarm_completed");
-    let interrupted = status == "interrupted";
+    let success = verified && !ending.interrupted && status.is_answer();
+    let interrupted = status == RunStatus::Interrupted;
     let optimum = Optimum {
         status,
         sqp_status,
@@ -705,7 +699,7 @@ pub fn verify_chance(
 pub fn apply_verification(o: &mut Optimum, c: ChanceRecord) {
     if !c.passed && o.verified {
         o.verified = false;
-        o.status = "unverified".into();
+        o.status = RunStatus::Unverified;
         o.reason = format!(
             "{}; but an independent Monte Carlo of {} flights (seed {}) puts {:.1} % (Wilson {:.1}-{:.1} %) meeting the requirements: its lower bound is below the {:.0} % required",
             o.reason,

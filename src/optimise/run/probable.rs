@@ -100,6 +100,13 @@ struct Watch<'a> {
     history: Vec<PhaseRow>,
 }
 
+/// The other constraints' largest violation (in their scales) at which a point whose share has
+/// reached the target is handed to the objective's SQP, which meets them from there: the phase
+/// only has to find the probable region, and noisy percentile constraints are met to 1e-6 of
+/// their scale only slowly (a 6-DOF lasting-orbit phase climbed to 99.5 % of its samples with
+/// them 1e-3 off, and was called infeasible).
+const HANDOVER_VIOLATION: f64 = 1e-2;
+
 /// Iterations over which the share must rise by a quarter of a sample (or the other constraints'
 /// violation halve) for the phase to go on.
 const STALL_ITERATIONS: usize = 4;
@@ -118,7 +125,7 @@ impl Observer for Watch<'_> {
             max_violation_scaled: row.max_violation,
             step_unit_box: row.step_norm,
         });
-        self.reached |= share >= self.target && row.max_violation <= self.constraint_tolerance;
+        self.reached |= share >= self.target && row.max_violation <= HANDOVER_VIOLATION;
         // Stopped rising: less than a quarter of one sample's share gained over the last
         // STALL_ITERATIONS iterations (the share is known to a sampling error of several
         // samples; climbing further is noise).
@@ -264,7 +271,7 @@ pub(super) fn stage(
     let met_share = end
         .as_ref()
         .map_or(f64::NAN, |m| m.constraint_values[joint]);
-    let reached = share >= target && max_violation(&nlp.kinds, &r.point.c) <= ctol;
+    let reached = share >= target && max_violation(&nlp.kinds, &r.point.c) <= HANDOVER_VIOLATION;
     let user_stop = stop.is_some_and(|s| s.load(Ordering::Relaxed));
     let status = if reached || user_stop || watch.flat {
         SqpStatus::Interrupted

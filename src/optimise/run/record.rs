@@ -4,13 +4,103 @@ use crate::optimise::spec::Op;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+/// How a run ended: `optimum.json`'s `status`, written in snake case (the strings of the
+/// files before it was typed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// The first-order conditions hold and the re-flight (and any independent Monte Carlo)
+    /// agrees.
+    Converged,
+    /// Converged, or the swarm completed, but a re-flight or the Monte Carlo disagrees.
+    Unverified,
+    /// The SQP stopped by a progress test (`stalled_by` says which) at a feasible point.
+    Stalled,
+    /// Stopped at a point that violates the constraints: no feasible design was found.
+    Infeasible,
+    /// The SQP's iteration limit, at a feasible point.
+    MaxIterations,
+    /// The evaluation budget, at a feasible point.
+    MaxEvaluations,
+    /// The QP subproblem could not be solved.
+    QpFailed,
+    /// The start could not be flown.
+    EvaluationFailed,
+    /// Stopped from outside (Ctrl-C).
+    Interrupted,
+    /// The swarm ran its generations (a swarm has no optimality test).
+    SwarmCompleted,
+    /// The swarm could not run.
+    SwarmFailed,
+}
+
+impl RunStatus {
+    /// The name written in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RunStatus::Converged => "converged",
+            RunStatus::Unverified => "unverified",
+            RunStatus::Stalled => "stalled",
+            RunStatus::Infeasible => "infeasible",
+            RunStatus::MaxIterations => "max_iterations",
+            RunStatus::MaxEvaluations => "max_evaluations",
+            RunStatus::QpFailed => "qp_failed",
+            RunStatus::EvaluationFailed => "evaluation_failed",
+            RunStatus::Interrupted => "interrupted",
+            RunStatus::SwarmCompleted => "swarm_completed",
+            RunStatus::SwarmFailed => "swarm_failed",
+        }
+    }
+    /// Every status, for documents and tests.
+    pub const ALL: [RunStatus; 11] = [
+        RunStatus::Converged,
+        RunStatus::Unverified,
+        RunStatus::Stalled,
+        RunStatus::Infeasible,
+        RunStatus::MaxIterations,
+        RunStatus::MaxEvaluations,
+        RunStatus::QpFailed,
+        RunStatus::EvaluationFailed,
+        RunStatus::Interrupted,
+        RunStatus::SwarmCompleted,
+        RunStatus::SwarmFailed,
+    ];
+    /// An answer: converged, or a completed swarm.
+    pub fn is_answer(self) -> bool {
+        matches!(self, RunStatus::Converged | RunStatus::SwarmCompleted)
+    }
+    /// The status of an SQP's own ending.
+    pub fn of_sqp(s: crate::optimise::sqp::SqpStatus) -> Self {
+        use crate::optimise::sqp::SqpStatus;
+        match s {
+            SqpStatus::Converged => RunStatus::Converged,
+            SqpStatus::Stalled(_) => RunStatus::Stalled,
+            SqpStatus::MaxIterations => RunStatus::MaxIterations,
+            SqpStatus::MaxEvaluations => RunStatus::MaxEvaluations,
+            SqpStatus::QpFailed => RunStatus::QpFailed,
+            SqpStatus::EvaluationFailed => RunStatus::EvaluationFailed,
+            SqpStatus::Interrupted => RunStatus::Interrupted,
+        }
+    }
+}
+
+impl std::fmt::Display for RunStatus {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<&str> for RunStatus {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
 /// The record of a run, as written to `optimum.json`.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Optimum {
-    /// `converged` (the first-order conditions hold and the re-flight agrees), or what it is
-    /// instead: `unverified`, `stalled`, `infeasible`, `max_iterations`, `max_evaluations`,
-    /// `qp_failed`, `evaluation_failed`, `interrupted`, `swarm_completed`, `swarm_failed`.
-    pub status: String,
+    /// How it ended ([`RunStatus`]).
+    pub status: RunStatus,
     /// The SQP's own ending (`converged`, `stalled`, ...), and for a stall the test that stopped
     /// it (`small_step`, `objective_unchanged`, `line_search_failed`, `noise_limited`).
     pub sqp_status: Option<String>,
@@ -282,5 +372,34 @@ pub(super) mod nan {
         Ok(m.into_iter()
             .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
             .collect())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RunStatus;
+
+    #[test]
+    fn run_statuses_are_written_as_the_strings_of_the_files_before_them() {
+        let old = [
+            "converged",
+            "unverified",
+            "stalled",
+            "infeasible",
+            "max_iterations",
+            "max_evaluations",
+            "qp_failed",
+            "evaluation_failed",
+            "interrupted",
+            "swarm_completed",
+            "swarm_failed",
+        ];
+        for (s, name) in RunStatus::ALL.iter().zip(old) {
+            assert_eq!(serde_json::to_value(s).expect("json"), name);
+            assert_eq!(s.as_str(), name);
+            let back: RunStatus = serde_json::from_value(name.into()).expect("back");
+            assert_eq!(back, *s);
+        }
+        assert!(serde_json::from_value::<RunStatus>("done".into()).is_err());
     }
 }
