@@ -206,3 +206,76 @@ fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
     assert!(cut <= threads, "{statuses:?}");
     assert!(out.join("pareto.png").exists());
 }
+
+/// The files of directory `dir` (not the stray temporary files a killed writer leaves), by name.
+/// Written atomically with the rest of their set (src/report/mod.rs), each is whole.
+fn files_of(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .expect("dir")
+        .filter_map(Result::ok)
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.ends_with(".tmp"))
+        // A file of the earlier set that the new one does not write is removed as it lands.
+        .filter_map(|n| std::fs::read(dir.join(&n)).ok().map(|bytes| (n, bytes)))
+        .collect()
+}
+
+#[test]
+fn a_run_killed_while_it_writes_leaves_every_file_whole() {
+    // The Aerobee's results, then the reference orbit's written over them and killed as soon
+    // as its first file lands: every file is then byte for byte the Aerobee's or the orbit's
+    // (from a complete run elsewhere), never a torn one; some kill must land mid-set.
+    let dir = tempfile::tempdir().expect("tmp");
+    let path = |name: &str| dir.path().join(name);
+    let run = |problem: &str, out: &std::path::Path| {
+        ascent_expecting(&["simulate", problem, "--out", out.to_str().expect("p")], 0);
+    };
+    run("problems/aerobee150a.json", &path("aerobee"));
+    run("problems/orbit_leo.json", &path("orbit"));
+    let (aerobee, orbit) = (files_of(&path("aerobee")), files_of(&path("orbit")));
+    let mut mixed = 0;
+    for attempt in 0..5 {
+        let out = path(&format!("killed{attempt}"));
+        run("problems/aerobee150a.json", &out);
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+            .args(["simulate", "problems/orbit_leo.json", "--out"])
+            .arg(&out)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("starts");
+        // Wait on the directory for the first file that is no longer the Aerobee's.
+        let changed = |files: &std::collections::BTreeMap<String, Vec<u8>>| {
+            files.iter().any(|(n, b)| aerobee.get(n) != Some(b))
+        };
+        let started = std::time::Instant::now();
+        while !changed(&files_of(&out)) && started.elapsed().as_secs() < 60 {
+            if child.try_wait().expect("wait").is_some() {
+                break;
+            }
+        }
+        child.kill().ok();
+        let _ = child.wait();
+        let after = files_of(&out);
+        for (name, bytes) in &after {
+            assert!(
+                aerobee.get(name) == Some(bytes) || orbit.get(name) == Some(bytes),
+                "{name} is neither the Aerobee's nor the orbit's ({} bytes)",
+                bytes.len()
+            );
+        }
+        let new = after
+            .iter()
+            .filter(|(n, b)| orbit.get(*n) == Some(*b))
+            .count();
+        let old = after
+            .iter()
+            .filter(|(n, b)| aerobee.get(*n) == Some(*b) && orbit.get(*n) != Some(*b))
+            .count();
+        if new > 0 && old > 0 {
+            mixed += 1;
+        }
+    }
+    eprintln!("{mixed} of 5 kills landed between two files");
+    assert!(mixed > 0, "no kill landed between two files");
+}

@@ -487,18 +487,22 @@ mod tests {
         assert!((lo - 0.236_593).abs() < 1e-5 && (hi - 0.763_407).abs() < 1e-5);
     }
 
+    /// n evenly spaced quantiles of the standard normal, i / (n + 1) for i = 1..n.
+    fn normal_quantiles(n: usize) -> Vec<f64> {
+        (1..=n)
+            .map(|i| {
+                let u = i as f64 / (n + 1) as f64;
+                statrs::function::erf::erf_inv(2.0 * u - 1.0) * std::f64::consts::SQRT_2
+            })
+            .collect()
+    }
+
     #[test]
     fn harrell_davis_is_the_median_of_a_symmetric_sample_and_near_a_normal_quantile() {
         let v: Vec<f64> = (1..=9).map(f64::from).collect();
         assert!((harrell_davis(&v, 50.0) - 5.0).abs() < 1e-12);
         // 2,001 evenly spaced normal quantiles: the 5th percentile is -1.645.
-        let n = 2001;
-        let z: Vec<f64> = (1..=n)
-            .map(|i| {
-                let u = i as f64 / (n + 1) as f64;
-                statrs::function::erf::erf_inv(2.0 * u - 1.0) * std::f64::consts::SQRT_2
-            })
-            .collect();
+        let z = normal_quantiles(2001);
         assert!(
             (harrell_davis(&z, 5.0) + 1.644_854).abs() < 5e-3,
             "{}",
@@ -510,13 +514,7 @@ mod tests {
     fn harrell_davis_share_inverts_the_quantile_and_matches_the_normal_tail() {
         // 2,001 evenly spaced normal quantiles: the share above 1.281552 (the 90th percentile
         // of the standard normal, Abramowitz & Stegun 26.2) is 0.1, above 0 one half.
-        let n = 2001;
-        let z: Vec<f64> = (1..=n)
-            .map(|i| {
-                let u = i as f64 / (n + 1) as f64;
-                statrs::function::erf::erf_inv(2.0 * u - 1.0) * std::f64::consts::SQRT_2
-            })
-            .collect();
+        let z = normal_quantiles(2001);
         let tail = harrell_davis_share(&z, 1.281_552);
         assert!((tail - 0.1).abs() < 5e-4, "{tail}");
         assert!((harrell_davis_share(&z, 0.0) - 0.5).abs() < 1e-9);
