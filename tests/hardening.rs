@@ -114,8 +114,8 @@ fn ctrl_c_during_the_sqp_prints_the_best_point_s_values_not_nan() {
             "--method",
             "sqp",
         ],
-        "Ctrl-C stops",
-        2_000,
+        // 40 of the budget's 4,000 flights: inside the most probable design phase.
+        40,
     );
     assert_eq!(status.code(), Some(130), "{status:?}");
     assert!(console.contains("interrupted"), "{console}");
@@ -170,7 +170,8 @@ fn a_killed_run_leaves_the_previous_results_intact() {
 fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("p");
-    let child = spawn_started(
+    // Ctrl-C once three points are done, so that there is something to keep.
+    let child = spawn_progressed(
         &[
             "pareto",
             "problems/leo_cubesat.json",
@@ -179,10 +180,8 @@ fn ctrl_c_stops_a_pareto_sweep_and_keeps_what_it_has() {
             "--out",
             out.to_str().expect("p"),
         ],
-        "Ctrl-C stops",
+        3,
     );
-    // Each point is a ~0.3 s optimisation: let a few finish, so there is something to keep.
-    std::thread::sleep(std::time::Duration::from_millis(1500));
     let status = interrupt(child);
     assert_eq!(status.code(), Some(130), "{status:?}");
     let text = std::fs::read_to_string(out.join("pareto.csv")).expect("pareto.csv written");

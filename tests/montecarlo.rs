@@ -218,8 +218,8 @@ fn ctrl_c_keeps_the_finished_samples_and_their_statistics() {
             "--out",
             out.to_str().expect("p"),
         ],
-        "Ctrl-C stops",
-        500,
+        // 1 % of the flights done.
+        20_000,
     );
     assert_eq!(status.code(), Some(130), "{status:?}");
     let rows = std::fs::read_to_string(out.join("samples.csv"))

@@ -129,7 +129,8 @@ fn an_interrupted_or_killed_shard_leaves_no_file() {
     let tmp = tempfile::tempdir().expect("tmp");
     let shards = tmp.path().join("s");
     for interrupt_it in [true, false] {
-        let child = spawn_started(
+        // Stopped with its flights under way: 1 % of the shard's million done.
+        let child = spawn_progressed(
             &[
                 "montecarlo",
                 "problems/aerobee150a.json",
@@ -140,9 +141,8 @@ fn an_interrupted_or_killed_shard_leaves_no_file() {
                 "--out",
                 shards.to_str().expect("p"),
             ],
-            "Ctrl-C stops",
+            10_000,
         );
-        std::thread::sleep(std::time::Duration::from_millis(300));
         if interrupt_it {
             assert_eq!(interrupt(child).code(), Some(130));
         } else {

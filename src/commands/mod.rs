@@ -293,8 +293,25 @@ pub fn interrupted() -> bool {
 }
 
 /// A progress bar on stderr counting `what` (flights, points) of `len`, with the rate and the
-/// time left; drawn only on a terminal.
+/// time left, on a terminal; elsewhere (a log, a pipe, a batch job) a line `progress: N/LEN
+/// what` when 1 % of the work is done and at every further tenth, so that a log shows how far a
+/// long run is and a script can wait on it.
 pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        let target = indicatif::ProgressDrawTarget::term_like_with_hz(
+            Box::new(ProgressLines {
+                what: what.to_string(),
+                next: std::sync::atomic::AtomicU64::new(10),
+            }),
+            10,
+        );
+        let bar = indicatif::ProgressBar::with_draw_target(Some(len), target);
+        if let Ok(style) = indicatif::ProgressStyle::with_template("{pos}/{len}") {
+            bar.set_style(style);
+        }
+        return bar;
+    }
     let bar = indicatif::ProgressBar::with_draw_target(
         Some(len),
         indicatif::ProgressDrawTarget::stderr(),
@@ -304,6 +321,70 @@ pub fn progress_bar(len: u64, what: &str) -> indicatif::ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+/// The progress bar's drawing where stderr is not a terminal: each drawing is "pos/len"; a line
+/// is printed when pos reaches the next milestone (1 % of len, then each tenth).
+#[derive(Debug)]
+struct ProgressLines {
+    what: String,
+    /// The next milestone, in per mille of the work (10, then 100, 200, ...).
+    next: std::sync::atomic::AtomicU64,
+}
+
+impl ProgressLines {
+    fn draw(&self, s: &str) {
+        use std::sync::atomic::Ordering;
+        let Some((pos, len)) = s.trim().split_once('/') else {
+            return;
+        };
+        let (Ok(pos), Ok(len)) = (pos.parse::<u64>(), len.parse::<u64>()) else {
+            return;
+        };
+        let per_mille = (1000 * pos).checked_div(len).unwrap_or(1000);
+        let next = self.next.load(Ordering::Relaxed);
+        if pos > 0 && per_mille >= next {
+            eprintln!("progress: {pos}/{len} {}", self.what);
+            let after = if per_mille < 100 {
+                100
+            } else {
+                (per_mille / 100 + 1) * 100
+            };
+            self.next.store(after, Ordering::Relaxed);
+        }
+    }
+}
+
+impl indicatif::TermLike for ProgressLines {
+    fn width(&self) -> u16 {
+        80
+    }
+    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn write_line(&self, s: &str) -> std::io::Result<()> {
+        self.draw(s);
+        Ok(())
+    }
+    fn write_str(&self, s: &str) -> std::io::Result<()> {
+        self.draw(s);
+        Ok(())
+    }
+    fn clear_line(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn flush(&self) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// End a bar at the real end of the work (a run that needs fewer than its budget ends at 100 %).

@@ -33,12 +33,35 @@ pub fn ascent_expecting(args: &[&str], code: i32) -> Output {
 /// Start `ascent` in the background and return once it says on stderr that its work has begun
 /// (a line containing `started`); the rest of its stderr is drained behind it.
 pub fn spawn_started(args: &[&str], started: &str) -> std::process::Child {
-    spawn_until(args, started, std::process::Stdio::null())
+    spawn_when(args, std::process::Stdio::null(), &|line| {
+        line.contains(started)
+    })
 }
 
-/// Start `ascent` with its stdout sent to `stdout`, and return once it says `started` on
-/// stderr (the rest drained behind it).
-fn spawn_until(args: &[&str], started: &str, stdout: std::process::Stdio) -> std::process::Child {
+/// Start `ascent` in the background and return once its progress lines on stderr (`progress:
+/// N/LEN what`, printed where stderr is not a terminal) say that at least `done` of its flights
+/// or points are done.
+pub fn spawn_progressed(args: &[&str], done: u64) -> std::process::Child {
+    spawn_when(args, std::process::Stdio::null(), &|line| {
+        progressed(line, done)
+    })
+}
+
+/// Whether `line` is a progress line of at least `done`.
+fn progressed(line: &str, done: u64) -> bool {
+    line.strip_prefix("progress: ")
+        .and_then(|rest| rest.split_once('/'))
+        .and_then(|(n, _)| n.parse::<u64>().ok())
+        .is_some_and(|n| n >= done)
+}
+
+/// Start `ascent` with its stdout sent to `stdout`, and return once a line of its stderr
+/// satisfies `ready` (the rest drained behind it).
+fn spawn_when(
+    args: &[&str],
+    stdout: std::process::Stdio,
+    ready: &dyn Fn(&str) -> bool,
+) -> std::process::Child {
     use std::io::BufRead;
     let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
         .args(args)
@@ -51,8 +74,8 @@ fn spawn_until(args: &[&str], started: &str, stdout: std::process::Stdio) -> std
     loop {
         let mut line = String::new();
         let n = lines.read_line(&mut line).expect("reads stderr");
-        assert!(n > 0, "ended before `{started}`: {seen:?}");
-        if line.contains(started) {
+        assert!(n > 0, "ended before it was ready: {seen:?}");
+        if ready(&line) {
             break;
         }
         seen.push(line);
@@ -61,15 +84,12 @@ fn spawn_until(args: &[&str], started: &str, stdout: std::process::Stdio) -> std
     child
 }
 
-/// Run `ascent` with `args`, press Ctrl-C `delay_ms` after it says `started` on stderr, and
-/// return its exit status and what it printed on stdout.
-pub fn interrupted_run(
-    args: &[&str],
-    started: &str,
-    delay_ms: u64,
-) -> (std::process::ExitStatus, String) {
-    let child = spawn_until(args, started, std::process::Stdio::piped());
-    std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+/// Run `ascent` with `args`, press Ctrl-C once its progress lines say `done` flights or points
+/// are done, and return its exit status and what it printed on stdout.
+pub fn interrupted_run(args: &[&str], done: u64) -> (std::process::ExitStatus, String) {
+    let child = spawn_when(args, std::process::Stdio::piped(), &|line| {
+        progressed(line, done)
+    });
     let sent = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
