@@ -46,7 +46,10 @@ fn the_readme_quotes_the_committed_results() {
     let figures = [
         (
             "the leo_cubesat optimum",
-            format!("is now {:.7} kg", num(&leo["objective"]["value"])),
+            format!(
+                "optimum.json`) is {:.7} kg",
+                num(&leo["objective"]["value"])
+            ),
         ),
         (
             "the Aerobee's fitted elevation and its apogee",
