@@ -1,5 +1,5 @@
 //! Speed of the propagator: one evaluation of the equations of motion, the Aerobee flight, one day
-//! of a 400 km orbit. Run with `cargo bench --bench physics`.
+//! of a 400 km orbit, the Aerobee as `ascent simulate` flies it. Run with `cargo bench --bench physics`.
 
 use ascent::dynamics::spherical::SphericalState;
 use ascent::flight::{self, FlyOptions, Model};
@@ -68,6 +68,18 @@ fn flights(c: &mut Criterion) {
     });
     g.bench_function("aerobee 150A with the booster flown to the ground", |b| {
         b.iter(|| flight::fly_with(black_box(&aerobee), &with_drops).expect("flies"))
+    });
+    // What `ascent simulate` (and the Python package's `ascent.simulate`) does with the file
+    // as it is: the flight recorded, the bodies flown down, the study section checked.
+    let file = Path::new("problems/aerobee150a.json");
+    let source = problem::Source::file(file);
+    let (typed, value) = problem::load_from(&source, file, &[]).expect("loads");
+    let warnings = ascent::commands::plausibility_warnings(&typed);
+    g.bench_function("aerobee 150A as ascent simulate flies it", |b| {
+        b.iter(|| {
+            ascent::commands::fly_problem(&source, black_box(&typed), &value, &[], warnings.clone())
+                .expect("flies")
+        })
     });
     let mut orbit = load("orbit_leo.json");
     orbit.integrator.rtol = 1e-10;

@@ -24,12 +24,12 @@ pub use aero::aero;
 pub use atmosphere::atmosphere;
 pub use gallery::gallery;
 pub use merge::merge;
-pub use montecarlo::{montecarlo, MonteCarloArgs};
-pub use optimise::{optimise, OptimiseArgs};
-pub use outputs::{flight_outputs, human_summary};
-pub use pareto::{pareto, ParetoArgs, SweepPlan};
+pub use montecarlo::{check_dispersed, montecarlo, MonteCarloArgs, MonteCarloRecord};
+pub use optimise::{optimise, OptimiseArgs, OptimiseJob};
+pub use outputs::{flight_outputs, human_summary, FlightRecord};
+pub use pareto::{pareto, sweep_csv, sweep_outputs, ParetoArgs, ParetoJob, SweepPlan};
 pub use schema::schema;
-pub use simulate::simulate;
+pub use simulate::{fly_problem, simulate};
 pub use windweight::{windweight, WindWeightArgs};
 
 use crate::flight::summary::Setting;
@@ -50,6 +50,10 @@ pub enum CommandError {
     /// Bad input: exit code 2, nothing written.
     #[error("{0}")]
     Input(String),
+    /// A problem that cannot be read, typed or validated: bad input (exit code 2), with every
+    /// issue kept (the Python package lists them).
+    #[error("{0}")]
+    Problem(ProblemError),
     /// The run failed after the input was accepted: exit code 1.
     #[error("{0}")]
     Run(String),
@@ -62,7 +66,7 @@ impl CommandError {
     /// The process exit code.
     pub fn exit_code(&self) -> i32 {
         match self {
-            CommandError::Input(_) => 2,
+            CommandError::Input(_) | CommandError::Problem(_) => 2,
             CommandError::Run(_) => 1,
             CommandError::Io(_) => 3,
         }
@@ -71,7 +75,7 @@ impl CommandError {
 
 impl From<ProblemError> for CommandError {
     fn from(e: ProblemError) -> Self {
-        CommandError::Input(e.to_string())
+        CommandError::Problem(e)
     }
 }
 
@@ -90,10 +94,7 @@ pub fn plausibility(
     file: &Path,
     p: &problem::Problem,
 ) -> Result<Vec<crate::flight::plausible::Warning>, CommandError> {
-    let Ok((model, _, _)) = crate::flight::model::Model::new(p) else {
-        return Ok(Vec::new());
-    };
-    let warnings = crate::flight::plausible::warnings(p, &model);
+    let warnings = plausibility_warnings(p);
     let text: Vec<String> = warnings
         .iter()
         .map(|w| format!("`{}`: {}", w.path, w.message))
@@ -114,6 +115,15 @@ pub fn plausibility(
         eprintln!("note: {}: `{}`: {}", file.display(), d.path, d.message);
     }
     Ok(warnings)
+}
+
+/// The plausibility warnings of a loaded problem, unprinted (none when its model cannot be
+/// built: the run reports why).
+pub fn plausibility_warnings(p: &problem::Problem) -> Vec<crate::flight::plausible::Warning> {
+    match crate::flight::model::Model::new(p) {
+        Ok((model, _, _)) => crate::flight::plausible::warnings(p, &model),
+        Err(_) => Vec::new(),
+    }
 }
 
 /// Parse `--set PATH=VALUE` arguments.

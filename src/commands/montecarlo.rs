@@ -54,21 +54,7 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
     let source = Source::file(file);
     let (typed, value) = problem::load_from(&source, file, &overrides)?;
     super::plausibility(file, &typed)?;
-    if typed.dispersions.is_empty() {
-        return Err(refuse(
-            &name,
-            "dispersions",
-            "none".into(),
-            "allowed: a list of dispersed numbers, e.g. [{\"path\": \"launch.elevation_deg\", \"normal\": {\"sigma\": 0.25}}]",
-        ));
-    }
-    if let Some(n) = args.samples {
-        if n == 0 || n > 10_000_000 {
-            return Err(CommandError::Input(format!(
-                "--samples: found {n}; allowed: 1 to 10,000,000"
-            )));
-        }
-    }
+    check_dispersed(&name, &typed, args.samples)?;
     let shard = args
         .shard
         .as_deref()
@@ -121,6 +107,60 @@ pub fn montecarlo(file: &Path, args: &MonteCarloArgs) -> Result<(String, i32), C
         ),
         code,
     ))
+}
+
+/// A problem a Monte Carlo can fly, and a sample count it accepts (bad input otherwise).
+pub fn check_dispersed(
+    name: &str,
+    typed: &problem::Problem,
+    samples: Option<usize>,
+) -> Result<(), CommandError> {
+    if typed.dispersions.is_empty() {
+        return Err(refuse(
+            name,
+            "dispersions",
+            "none".into(),
+            "allowed: a list of dispersed numbers, e.g. [{\"path\": \"launch.elevation_deg\", \"normal\": {\"sigma\": 0.25}}]",
+        ));
+    }
+    if let Some(n) = samples {
+        if n == 0 || n > 10_000_000 {
+            return Err(CommandError::Input(format!(
+                "--samples: found {n}; allowed: 1 to 10,000,000"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// A finished Monte Carlo: what its files are written from (its samples in index order).
+#[derive(Debug, Clone)]
+pub struct MonteCarloRecord {
+    /// What was flown.
+    pub plan: Plan,
+    /// The samples flown.
+    pub samples: Vec<Sample>,
+    /// SHA-256 of the problem's JSON.
+    pub sha: String,
+}
+
+impl MonteCarloRecord {
+    /// `samples.csv`.
+    pub fn samples_csv(&self) -> Result<Vec<u8>, CommandError> {
+        samples_csv(&self.plan, &self.samples)
+    }
+
+    /// `statistics.json`.
+    pub fn statistics_json(&self) -> Result<Vec<u8>, CommandError> {
+        let stats = Statistics::of(&self.plan, &self.samples);
+        json_bytes(&statistics_json(&self.plan, &stats, &self.sha)).map_err(|e| encode_error(&e))
+    }
+
+    /// Every file `ascent montecarlo` writes.
+    pub fn outputs(&self) -> Result<OutputSet, CommandError> {
+        let stats = Statistics::of(&self.plan, &self.samples);
+        write_outputs(&self.plan, &self.samples, &stats, &self.sha)
+    }
 }
 
 /// Write the outputs of a whole run (its samples in index order) into `dir`: what

@@ -6,6 +6,48 @@ use crate::flight;
 use crate::flight::summary::{self, Setting};
 use crate::report::{self, tables, OutputSet};
 
+/// A flight with what its files record: what `simulate` writes comes from this, for the
+/// command and for the Python package alike.
+#[derive(Debug)]
+pub struct FlightRecord {
+    /// The problem's name.
+    pub name: String,
+    /// The flight.
+    pub flight: flight::Flight,
+    /// SHA-256 of the problem's JSON as flown.
+    pub sha: String,
+    /// The `--set` overrides applied.
+    pub overrides: Vec<Setting>,
+    /// The problem's plausibility warnings.
+    pub warnings: Vec<crate::flight::plausible::Warning>,
+    /// The defaults that act.
+    pub defaults: Vec<crate::flight::plausible::Warning>,
+}
+
+impl FlightRecord {
+    /// `summary.json` as a value.
+    pub fn summary(&self) -> summary::Summary {
+        let mut s = summary::summarise(&self.name, &self.flight, &self.sha);
+        s.overrides.clone_from(&self.overrides);
+        s.warnings.clone_from(&self.warnings);
+        s.defaults.clone_from(&self.defaults);
+        s
+    }
+
+    /// The files `simulate` writes, with the summary.
+    pub fn outputs(&self) -> Result<(OutputSet, summary::Summary), CommandError> {
+        flight_outputs(
+            &self.name,
+            &self.flight,
+            &self.sha,
+            &self.overrides,
+            "",
+            &[],
+            (&self.warnings, &self.defaults),
+        )
+    }
+}
+
 /// The files `simulate` writes for a flight.
 pub fn flight_outputs(
     name: &str,

@@ -13,6 +13,7 @@ use crate::problem::{self, ProblemError, Source};
 use crate::report::plots::{self, SweepPoint};
 use crate::report::{number, OutputSet};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Options of `ascent pareto`.
 #[derive(Debug, Clone, Default)]
@@ -51,6 +52,11 @@ pub(super) fn write_sweep(
     points: &[Point],
     dir: &Path,
 ) -> Result<(), CommandError> {
+    commit(sweep_outputs(plan, points)?, dir)
+}
+
+/// A sweep's files (its points in index order, the front marked).
+pub fn sweep_outputs(plan: &SweepPlan, points: &[Point]) -> Result<OutputSet, CommandError> {
     let (name, spec, sweep) = (&plan.name, &plan.spec, &plan.sweep);
     let fig = figure(name, spec, sweep, points);
     let mut outputs = OutputSet::new();
@@ -63,7 +69,12 @@ pub(super) fn write_sweep(
     if let Some(fig) = probability_figure(name, spec, points) {
         super::add_figure(&mut outputs, "payload_probability", &fig)?;
     }
-    commit(outputs, dir)
+    Ok(outputs)
+}
+
+/// A sweep's `pareto.csv`.
+pub fn sweep_csv(plan: &SweepPlan, points: &[Point]) -> Result<Vec<u8>, CommandError> {
+    csv_bytes(&plan.spec, &plan.sweep, points)
 }
 
 /// The plot a launch team shows a customer, for a sweep of chance-constrained optima: each
@@ -359,21 +370,19 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     let source = Source::file(file);
     let (typed, value) = problem::load_from(&source, file, &overrides)?;
     super::plausibility(file, &typed)?;
-    let spec = optimise_spec(&name, &typed)?;
-    let sweep = sweep_of(&name, args, &source, &typed, &value)?;
-    let invalid = |issues| {
-        CommandError::from(ProblemError::Invalid {
-            file: name.clone(),
-            issues,
-        })
-    };
-    pareto::sweep_changes_something(&value, &source, &sweep).map_err(invalid)?;
-    DesignProblem::new(value.clone(), source.clone(), &spec).map_err(invalid)?;
+    let shard = args
+        .shard
+        .as_deref()
+        .map(crate::batch::Shard::parse)
+        .transpose()
+        .map_err(CommandError::Input)?;
+    let job = ParetoJob::new(source, &typed, value, args)?;
     let pool = thread_pool(args.threads)?;
     let dir = prepare_out(&args.out.clone().unwrap_or_else(|| match args.shard {
         Some(_) => default_out_dir(file, "pareto").join("shards"),
         None => default_out_dir(file, "pareto"),
     }))?;
+    let sweep = &job.plan.sweep;
     let bar = progress_bar(sweep.count as u64, "points");
     catch_interrupt();
     bar.suspend(|| {
@@ -382,43 +391,14 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
             sweep.path, sweep.count, sweep.from, sweep.to
         )
     });
-    let shard = args
-        .shard
-        .as_deref()
-        .map(crate::batch::Shard::parse)
-        .transpose()
-        .map_err(CommandError::Input)?;
-    let plan = SweepPlan {
-        name: name.clone(),
-        spec: spec.clone(),
-        sweep: sweep.clone(),
-        independent: args.independent || shard.is_some(),
-    };
     let started = std::time::Instant::now();
     let tick = || bar.inc(1);
-    let indexed: Vec<(usize, Point)> = pool
-        .install(|| {
-            if plan.independent {
-                let part = shard.unwrap_or(crate::batch::Shard::WHOLE);
-                pareto::sweep_independent(
-                    &value,
-                    &source,
-                    &spec,
-                    &sweep,
-                    part,
-                    &tick,
-                    Some(&INTERRUPTED),
-                )
-            } else {
-                pareto::sweep(&value, &source, &spec, &sweep, &tick, Some(&INTERRUPTED))
-                    .map(|p| p.into_iter().enumerate().collect())
-            }
-        })
-        .map_err(invalid)?;
+    let indexed = job.run(&pool, shard, &tick, Some(&INTERRUPTED))?;
     end_bar(&bar);
     let wall = started.elapsed().as_secs_f64();
+    let plan = &job.plan;
     if let Some(shard) = shard {
-        let sha = super::problem_sha256(&value);
+        let sha = super::problem_sha256(&job.value);
         let run = crate::batch::RunId {
             kind: "pareto".into(),
             problem_sha256: sha,
@@ -427,13 +407,10 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
             total: plan.sweep.count,
             shard_count: shard.count,
         };
-        return super::write_shard(&name, run, shard, &plan, indexed, ("points", wall), &dir);
+        return super::write_shard(&name, run, shard, plan, indexed, ("points", wall), &dir);
     }
-    let mut points: Vec<Point> = indexed.into_iter().map(|(_, p)| p).collect();
-    if plan.independent {
-        pareto::mark_front(&mut points, sweep.prefer);
-    }
-    write_sweep(&plan, &points, &dir)?;
+    let points = job.points(indexed);
+    write_sweep(plan, &points, &dir)?;
     let ok = points.iter().filter(|p| p.ok()).count();
     let code = if interrupted() {
         EXIT_INTERRUPTED
@@ -445,8 +422,8 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
     Ok((
         console(
             &name,
-            &spec,
-            &sweep,
+            &plan.spec,
+            &plan.sweep,
             &points,
             wall,
             pool.current_num_threads(),
@@ -454,4 +431,82 @@ pub fn pareto(file: &Path, args: &ParetoArgs) -> Result<(String, i32), CommandEr
         ),
         code,
     ))
+}
+
+/// A sweep checked and ready to run: what `ascent pareto` and the Python package share.
+pub struct ParetoJob {
+    /// What its outputs are written from.
+    pub plan: SweepPlan,
+    /// The problem's JSON.
+    pub value: serde_json::Value,
+    source: Arc<Source>,
+}
+
+impl ParetoJob {
+    /// Check the problem's section, the sweep (it must change something) and the design.
+    /// A shard is always independent.
+    pub fn new(
+        source: Arc<Source>,
+        typed: &problem::Problem,
+        value: serde_json::Value,
+        args: &ParetoArgs,
+    ) -> Result<Self, CommandError> {
+        let name = source.name().to_string();
+        let spec = optimise_spec(&name, typed)?;
+        let sweep = sweep_of(&name, args, &source, typed, &value)?;
+        let invalid = |issues| {
+            CommandError::from(ProblemError::Invalid {
+                file: name.clone(),
+                issues,
+            })
+        };
+        pareto::sweep_changes_something(&value, &source, &sweep).map_err(invalid)?;
+        DesignProblem::new(value.clone(), source.clone(), &spec).map_err(invalid)?;
+        Ok(ParetoJob {
+            plan: SweepPlan {
+                name,
+                spec,
+                sweep,
+                independent: args.independent || args.shard.is_some(),
+            },
+            value,
+            source,
+        })
+    }
+
+    /// Sweep the points (of `shard` only, when given) on `pool`, calling `tick` after each;
+    /// `stop` ends the sweep with the points done. The points with their indices.
+    pub fn run(
+        &self,
+        pool: &rayon::ThreadPool,
+        shard: Option<crate::batch::Shard>,
+        tick: &(dyn Fn() + Sync),
+        stop: Option<&'static std::sync::atomic::AtomicBool>,
+    ) -> Result<Vec<(usize, Point)>, CommandError> {
+        let (value, source, plan) = (&self.value, &self.source, &self.plan);
+        pool.install(|| {
+            if plan.independent {
+                let part = shard.unwrap_or(crate::batch::Shard::WHOLE);
+                pareto::sweep_independent(value, source, &plan.spec, &plan.sweep, part, tick, stop)
+            } else {
+                pareto::sweep(value, source, &plan.spec, &plan.sweep, tick, stop)
+                    .map(|p| p.into_iter().enumerate().collect())
+            }
+        })
+        .map_err(|issues| {
+            CommandError::from(ProblemError::Invalid {
+                file: plan.name.clone(),
+                issues,
+            })
+        })
+    }
+
+    /// The points of a whole sweep in index order, the front marked.
+    pub fn points(&self, indexed: Vec<(usize, Point)>) -> Vec<Point> {
+        let mut points: Vec<Point> = indexed.into_iter().map(|(_, p)| p).collect();
+        if self.plan.independent {
+            pareto::mark_front(&mut points, self.plan.sweep.prefer);
+        }
+        points
+    }
 }

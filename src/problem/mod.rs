@@ -180,6 +180,16 @@ impl Source {
         })
     }
 
+    /// A problem with no file whose relative files are taken from `dir` (a problem given as a
+    /// Python dict, say).
+    pub fn named_in(name: &str, dir: &Path) -> Arc<Source> {
+        Arc::new(Source {
+            name: name.to_string(),
+            dir: Some(dir.to_path_buf()),
+            ..Default::default()
+        })
+    }
+
     /// The problem's name in messages.
     pub fn name(&self) -> &str {
         &self.name
@@ -383,8 +393,17 @@ pub fn load_from(
     file: &Path,
     overrides: &[(String, f64)],
 ) -> Result<(Problem, Value), ProblemError> {
+    load_value(source, read_json(file)?, overrides)
+}
+
+/// As [`load_from`], for a problem's JSON already read (a Python dict, a problem being edited):
+/// the overrides as `--set` applies them, then typed and validated.
+pub fn load_value(
+    source: &Source,
+    mut value: Value,
+    overrides: &[(String, f64)],
+) -> Result<(Problem, Value), ProblemError> {
     let name = source.name().to_string();
-    let mut value = read_json(file)?;
     // A `--set` may name a field the file leaves at its default; the typed reading decides
     // whether such a field exists.
     let mut added = Vec::new();

@@ -200,6 +200,35 @@ pub fn set_or_add_number(root: &mut Value, path: &str, value: f64) -> Result<boo
     }
 }
 
+/// Set the value at `path` to any JSON value: an existing field, array element or the last part
+/// under an existing object (added). Returns whether it was added; the typed reading that follows
+/// rejects what the format does not know.
+pub fn set_or_add_value(root: &mut Value, path: &str, value: Value) -> Result<bool, PathError> {
+    if path.is_empty() {
+        return Err(PathError::Malformed(path.into()));
+    }
+    if let Some(v) = root.pointer_mut(&pointer(path)) {
+        *v = value;
+        return Ok(false);
+    }
+    let e = missing(root, path);
+    let (parent, last) = match path.rsplit_once('.') {
+        Some((p, l)) => (Some(p), l),
+        None => (None, path),
+    };
+    let target = match parent {
+        Some(p) => root.pointer_mut(&pointer(p)),
+        None => Some(&mut *root),
+    };
+    match target.and_then(Value::as_object_mut) {
+        Some(obj) => {
+            obj.insert(last.to_string(), value);
+            Ok(true)
+        }
+        None => Err(e),
+    }
+}
+
 /// Write into `root` the part of `defaults` (the typed problem written out, every default in
 /// it) that `path` needs and `root` leaves out: the first missing object on the way, whole. So a
 /// field the file leaves at its default (`stop.coast_orbits` in a file without `stop`) can be

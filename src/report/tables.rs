@@ -40,10 +40,41 @@ pub const AIR_COLUMNS: [&str; 8] = [
     "axial_load_g",
 ];
 
-/// `trajectory.csv`: every field of [`Sample`], then those of its [`AttitudeSample`] in a 6-DOF
-/// flight (`attitude` one per sample; empty for the point mass); with `air` false (a flight
-/// that met no air) the air's columns are left out, except the axial load (thrust acts in
-/// vacuum too).
+/// The trajectory as a table: its column names and one row of values per sample (what
+/// `trajectory.csv` writes, and the Python package's columns): every field of [`Sample`], then
+/// those of its [`AttitudeSample`] in a 6-DOF flight (`attitude` one per sample; empty for the
+/// point mass); with `air` false (a flight that met no air) the air's columns are left out,
+/// except the axial load (thrust acts in vacuum too).
+pub fn trajectory_table(
+    samples: &[Sample],
+    attitude: &[AttitudeSample],
+    air: bool,
+) -> serde_json::Result<(Vec<String>, Vec<Vec<serde_json::Value>>)> {
+    let keep = |name: &str| air || name == "axial_load_g" || !AIR_COLUMNS.contains(&name);
+    let mut header = Vec::new();
+    let mut rows = Vec::with_capacity(samples.len());
+    for (i, sample) in samples.iter().enumerate() {
+        let v = erased::Json::value(sample)?;
+        let a = match attitude.get(i) {
+            Some(a) => Some(erased::Json::value(a)?),
+            None => None,
+        };
+        let fields: Vec<(&String, &serde_json::Value)> = v
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(k, _)| keep(k))
+            .chain(a.as_ref().and_then(|a| a.as_object()).into_iter().flatten())
+            .collect();
+        if header.is_empty() {
+            header = fields.iter().map(|f| f.0.clone()).collect();
+        }
+        rows.push(fields.into_iter().map(|f| f.1.clone()).collect());
+    }
+    Ok((header, rows))
+}
+
+/// `trajectory.csv`: the [`trajectory_table`], one line per sample.
 pub fn trajectory_csv(
     samples: &[Sample],
     attitude: &[AttitudeSample],
@@ -52,29 +83,14 @@ pub fn trajectory_csv(
     if air && attitude.is_empty() {
         return csv_bytes(samples);
     }
-    let keep = |name: &str| air || name == "axial_load_g" || !AIR_COLUMNS.contains(&name);
-    let json = |v: &dyn erased::Json| v.value().map_err(|e| std::io::Error::other(e.to_string()));
+    let (header, rows) = trajectory_table(samples, attitude, air)
+        .map_err(|e| csv::Error::from(std::io::Error::other(e.to_string())))?;
     let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header_done = false;
-    for (i, sample) in samples.iter().enumerate() {
-        let v = json(sample)?;
-        let a = match attitude.get(i) {
-            Some(a) => Some(json(a)?),
-            None => None,
-        };
-        let fields: Vec<(String, String)> = v
-            .as_object()
-            .into_iter()
-            .flatten()
-            .filter(|(k, _)| keep(k))
-            .chain(a.as_ref().and_then(|a| a.as_object()).into_iter().flatten())
-            .map(|(k, x)| (k.clone(), x.to_string()))
-            .collect();
-        if !header_done {
-            w.write_record(fields.iter().map(|f| f.0.as_str()))?;
-            header_done = true;
-        }
-        w.write_record(fields.iter().map(|f| f.1.as_str()))?;
+    if !rows.is_empty() {
+        w.write_record(&header)?;
+    }
+    for row in &rows {
+        w.write_record(row.iter().map(|x| x.to_string()))?;
     }
     w.into_inner()
         .map_err(|e| csv::Error::from(std::io::Error::other(e.to_string())))

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# CI: the Python package. The wheel `maturin build --release` makes, installed into a fresh
+# virtual environment with NumPy, pandas, pytest and matplotlib; its tests run against the
+# command line built from the same sources (results equal to its files to the last bit).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+venv="$(mktemp -d)/venv"
+python3 -m venv "$venv"
+"$venv/bin/pip" install --quiet --disable-pip-version-check "maturin>=1.9.4,<2" numpy pandas pytest matplotlib
+rm -rf target/wheels
+"$venv/bin/maturin" build --release --quiet -m python/Cargo.toml -o target/wheels -i "$venv/bin/python"
+"$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps target/wheels/ascent-*.whl
+cargo build --release --bin ascent
+ASCENT_BIN="$PWD/target/release/ascent" "$venv/bin/python" -m pytest python/tests -q
