@@ -12,3 +12,13 @@ rm -rf target/wheels
 "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps target/wheels/ascent-*.whl
 cargo build --release --bin ascent
 ASCENT_BIN="$PWD/target/release/ascent" "$venv/bin/python" -m pytest python/tests -q
+# The oldest Python the package supports, where the machine has it (pyenv's 3.9): the same wheel
+# (abi3) and tests, with the pandas and NumPy that Python gets.
+old="$(command -v python3.9 || true)"
+if [ -n "$old" ] && "$old" -c 'import venv' 2>/dev/null; then
+    venv39="$(mktemp -d)/venv39"
+    "$old" -m venv "$venv39"
+    "$venv39/bin/pip" install --quiet --disable-pip-version-check numpy pandas pytest matplotlib
+    "$venv39/bin/pip" install --quiet --disable-pip-version-check --no-deps target/wheels/ascent-*.whl
+    ASCENT_BIN="$PWD/target/release/ascent" "$venv39/bin/python" -m pytest python/tests -q
+fi
