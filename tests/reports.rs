@@ -103,6 +103,51 @@ fn simulate_draws_every_figure() {
 }
 
 #[test]
+fn a_flight_has_only_the_figures_and_frames_it_has() {
+    let dir = tempfile::tempdir().expect("tmp");
+    // A coast in orbit: no thrust, so no launcher figure; about the Earth, so an EME2000
+    // ephemeris, and a ground track in geodetic latitude.
+    let orbit = dir.path().join("orbit");
+    let o = ascent(&[
+        "simulate",
+        "problems/orbit_leo.json",
+        "--out",
+        orbit.to_str().expect("p"),
+    ]);
+    assert!(o.status.success());
+    assert!(!orbit.join("launcher.svg").exists() && !orbit.join("launcher.png").exists());
+    let html = std::fs::read_to_string(orbit.join("report.html")).expect("html");
+    assert!(
+        !html.contains("launcher.svg"),
+        "the report lists no launcher figure"
+    );
+    assert!(orbit.join("ephemeris.oem").is_file() && html.contains("ephemeris.oem"));
+    let flight = std::fs::read_to_string(orbit.join("flight.svg")).expect("svg");
+    assert!(flight.contains("geodetic latitude [deg]"));
+    // Betts' Delta III about its benchmark planet (a sphere): no ephemeris named EME2000 about
+    // the Earth, and one latitude.
+    let delta = dir.path().join("delta");
+    let o = ascent(&[
+        "simulate",
+        "problems/delta3_simple.json",
+        "--out",
+        delta.to_str().expect("p"),
+    ]);
+    assert!(o.status.code() == Some(0) || o.status.code() == Some(1));
+    assert!(delta.join("flight.svg").is_file(), "{o:?}");
+    assert!(!delta.join("ephemeris.oem").exists());
+    let html = std::fs::read_to_string(delta.join("report.html")).expect("html");
+    assert!(!html.contains("ephemeris.oem"));
+    let flight = std::fs::read_to_string(delta.join("flight.svg")).expect("svg");
+    assert!(flight.contains("Ground track (a sphere: one latitude)"));
+    assert!(!flight.contains("geodetic latitude [deg]"));
+    assert!(
+        delta.join("launcher.svg").is_file(),
+        "a powered flight has its launcher"
+    );
+}
+
+#[test]
 fn a_small_pareto_sweep_verifies_and_ranks_its_points() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("p");

@@ -295,6 +295,7 @@ fn margin_over_flight(p: &Problem, outputs: &mut OutputSet) -> Result<String, Co
         series: vec![line("static margin", 0, pts)],
         markers: Vec::new(),
         log_x: false,
+        aspect: None,
     };
     let fig = Figure {
         title: format!("{}: static margin to apogee", p.name),

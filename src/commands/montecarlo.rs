@@ -641,6 +641,7 @@ fn impacts_figure(name: &str, mc: &Plan, samples: &[Sample], st: &Statistics) ->
                 series,
                 markers: Vec::new(),
                 log_x: false,
+                aspect: Some(1.0),
             }
         })
         .collect();
@@ -691,8 +692,7 @@ fn requirement_panel(
         .filter(|x| x.is_finite())
         .collect();
     v.sort_by(f64::total_cmp);
-    let km = r.quantity.ends_with("_m");
-    let scale = if km { 1e-3 } else { 1.0 };
+    let (x_label, scale) = plots::quantity_axis(&r.quantity, plots::magnitude(v.iter().copied()));
     let m = v.len();
     let points: Vec<(f64, f64)> = v
         .iter()
@@ -712,11 +712,7 @@ fn requirement_panel(
         .count();
     Some(plots::Panel {
         title: format!("{} {} {}", r.quantity, r.op.symbol(), number(r.value)),
-        x_label: if km {
-            format!("{} [km]", r.quantity.trim_end_matches("_m"))
-        } else {
-            r.quantity.clone()
-        },
+        x_label,
         y_label: format!(
             "flights {} the value [%]",
             if at_least {
@@ -736,6 +732,7 @@ fn requirement_panel(
             label: format!("{:.1} % meet it", 100.0 * met as f64 / n),
         }],
         log_x: false,
+        aspect: None,
     })
 }
 
@@ -773,6 +770,7 @@ fn probability_panel(st: &Statistics) -> plots::Panel {
         series: bars,
         markers: Vec::new(),
         log_x: false,
+        aspect: None,
     }
 }
 
@@ -822,8 +820,7 @@ fn histogram(quantity: &str, v: &[f64]) -> Option<plots::Panel> {
     if v.len() < 2 || hi <= lo {
         return None;
     }
-    let km = quantity.ends_with("_m");
-    let scale = if km { 1e-3 } else { 1.0 };
+    let (label, scale) = plots::quantity_axis(quantity, plots::magnitude(v.iter().copied()));
     let bins = 30;
     let width = (hi - lo) / bins as f64;
     let mut counts = vec![0usize; bins];
@@ -838,11 +835,6 @@ fn histogram(quantity: &str, v: &[f64]) -> Option<plots::Panel> {
         points.push(((a + width) * scale, c as f64));
     }
     points.push((hi * scale, 0.0));
-    let label = if km {
-        format!("{} [km]", quantity.trim_end_matches("_m"))
-    } else {
-        quantity.to_string()
-    };
     Some(plots::Panel {
         title: quantity.to_string(),
         x_label: label,
@@ -855,6 +847,7 @@ fn histogram(quantity: &str, v: &[f64]) -> Option<plots::Panel> {
         }],
         markers: Vec::new(),
         log_x: false,
+        aspect: None,
     })
 }
 

@@ -96,11 +96,14 @@ pub fn flight_outputs(
                 "The atmosphere along the flight",
             ));
         }
-        figures.push((
-            "launcher",
-            plots::launcher_figure(name, flight),
-            "The launcher over its powered flight: thrust, mass, axial load, and in air dynamic pressure, Mach number and drag",
-        ));
+        // A flight without thrust (a coast, a benchmark's unpowered body) has no launcher.
+        if plots::has_thrust(flight) {
+            figures.push((
+                "launcher",
+                plots::launcher_figure(name, flight),
+                "The launcher over its powered flight: thrust, mass, axial load, and in air dynamic pressure, Mach number and drag",
+            ));
+        }
         if let Some(f) = plots::attitude_figure(name, flight) {
             figures.push((
                 "attitude",
@@ -118,7 +121,9 @@ pub fn flight_outputs(
                 plots::render_png(fig).map_err(|e| enc(&e))?,
             );
         }
-        if let Some(oem) = crate::report::oem::oem(name, flight) {
+        let oem = crate::report::oem::oem(name, flight);
+        let has_oem = oem.is_some();
+        if let Some(oem) = oem {
             out.add("ephemeris.oem", oem.into_bytes());
         }
         out.add(
@@ -141,11 +146,13 @@ pub fn flight_outputs(
                 "ground_track.kml",
                 "the ground track (opens in Google Earth)",
             ),
-            (
+        ];
+        if has_oem {
+            files.push((
                 "ephemeris.oem",
                 "the inertial ephemeris, CCSDS OEM (EME2000, km, km/s: GMAT, STK, Orekit)",
-            ),
-        ];
+            ));
+        }
         files.extend_from_slice(extra_files);
         out.add(
             "report.html",

@@ -110,7 +110,7 @@ fn probability_figure(name: &str, spec: &OptimiseSpec, points: &[Point]) -> Opti
             "each point a chance-constrained optimum, measured on {flights} independent flights"
         ),
         x_label: "probability [%]".into(),
-        y_label: objective.clone(),
+        y_label: plots::quantity_axis(&objective, 0.0).0,
         series: [
             series("planned orbit (requirements met)", 0, &|c| {
                 Some(c.probability)
@@ -125,9 +125,16 @@ fn probability_figure(name: &str, spec: &OptimiseSpec, points: &[Point]) -> Opti
         .collect(),
         markers: Vec::new(),
         log_x: false,
+        aspect: None,
     };
     Some(plots::Figure {
-        title: format!("{name}: {objective} against the probability of the orbit"),
+        title: format!(
+            "{name}: {} against the probability of the orbit",
+            plots::quantity_axis(&objective, 0.0)
+                .0
+                .rsplit_once(" [")
+                .map_or(objective.clone(), |(w, _)| w.to_string())
+        ),
         panels: vec![panel],
         columns: 1,
         size: (1000, 650),
@@ -307,8 +314,19 @@ fn figure(name: &str, spec: &OptimiseSpec, sweep: &SweepSpec, points: &[Point]) 
             non_dominated: p.non_dominated,
         })
         .collect();
+    // The quantities' words in the title (their units are on the axes).
+    let words = |q: &str| {
+        let label = plots::quantity_axis(q, 0.0).0;
+        label
+            .rsplit_once(" [")
+            .map_or(label.clone(), |(w, _)| w.to_string())
+    };
     plots::pareto_figure(
-        &format!("{name}: {objective} against {}", sweep.path),
+        &format!(
+            "{name}: {} against {}",
+            words(&objective),
+            words(&sweep.path)
+        ),
         &sweep.path,
         &objective,
         spec.objective.maximise.is_some(),

@@ -201,6 +201,7 @@ fn figure(name: &str, w: &Weighting) -> plots::Figure {
             }],
             markers: Vec::new(),
             log_x: false,
+            aspect: None,
         }],
         columns: 1,
         size: (900, 700),

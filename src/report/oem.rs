@@ -31,8 +31,13 @@ fn state_of(x: &Sample) -> SphericalState {
     y
 }
 
-/// The message for a flight with recorded samples (`None` without any).
+/// The message for a flight about the Earth with recorded samples (`None` without any, and for
+/// a benchmark planet: its inertial axes are not EME2000 and its centre is not the Earth, which
+/// no frame the message can name would say truly).
 pub fn oem(name: &str, flight: &Flight) -> Option<String> {
+    if flight.model.frames.planet {
+        return None;
+    }
     let samples = &flight.tracker.samples;
     let (first, last) = (samples.first()?, samples.last()?);
     let object = name.replace(['\n', '\r'], " ");

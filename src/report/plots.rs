@@ -47,6 +47,9 @@ pub struct Panel {
     pub markers: Vec<Marker>,
     /// Logarithmic x axis (pressure, density).
     pub log_x: bool,
+    /// Drawn to scale: the length of one x unit in y units (1 for east and north in km; the
+    /// cosine of the latitude for longitude against latitude). `None`: each axis fits its data.
+    pub aspect: Option<f64>,
 }
 
 /// A grid of panels.
@@ -104,7 +107,11 @@ fn range_of(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 /// A tick label: plain with at most four significant decimals, scientific for large or tiny values.
 fn tick(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && !(1e-3..1e5).contains(&a) {
+    // A tick at zero that rounding moved off it (-2.8e-17 between -0.1 and 0.1).
+    if a < 1e-12 {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&a) {
         return format!("{v:.1e}");
     }
     let text = format!("{v:.4}");
@@ -116,20 +123,179 @@ fn tick(v: f64) -> String {
     }
 }
 
+/// Units of the quantity names' suffixes, longest first: (suffix, unit, the larger unit and its
+/// factor, used from 10^4 of the unit).
+/// A quantity's suffix, its unit, and the larger unit with its factor.
+type Unit = (&'static str, &'static str, Option<(&'static str, f64)>);
+
+const UNITS: [Unit; 16] = [
+    ("_m_s2", "m/s^2", None),
+    ("_kg_m3", "kg/m^3", None),
+    ("_deg_s", "deg/s", None),
+    ("_n_s", "N s", Some(("kN s", 1e-3))),
+    ("_m_s", "m/s", Some(("km/s", 1e-3))),
+    ("_m2", "m^2", None),
+    ("_kg", "kg", Some(("t", 1e-3))),
+    ("_deg", "deg", None),
+    ("_rpm", "rpm", None),
+    ("_pa", "Pa", Some(("kPa", 1e-3))),
+    ("_calibres", "calibres", None),
+    ("_n", "N", Some(("kN", 1e-3))),
+    ("_g", "g", None),
+    ("_s", "s", None),
+    ("_k", "K", None),
+    ("_m", "m", Some(("km", 1e-3))),
+];
+
+/// An axis label for a quantity named by its dotted path (`vehicle.payload_mass_kg`,
+/// `apogee_altitude_m`, `montecarlo.requirements_met`): its words and unit (`payload mass
+/// [kg]`; a stage's or engine's number first), in the larger unit where the values (their
+/// largest magnitude `magnitude`) reach 10^4 of the smaller (`apogee altitude [km]`). Returns
+/// the label and the factor the values are drawn with.
+pub fn quantity_axis(path: &str, magnitude: f64) -> (String, f64) {
+    let parts: Vec<&str> = path.split('.').collect();
+    let last = parts.last().copied().unwrap_or(path);
+    let mut context = Vec::new();
+    for w in parts.windows(2) {
+        if let Ok(i) = w[1].parse::<usize>() {
+            match w[0] {
+                "stages" => context.push(format!("stage {}", i + 1)),
+                "engines" => context.push(format!("engine {}", i + 1)),
+                _ => {}
+            }
+        }
+    }
+    let (words, unit, factor) = match UNITS.iter().find(|u| last.ends_with(u.0)) {
+        Some(&(suffix, unit, larger)) => {
+            let words = &last[..last.len() - suffix.len()];
+            match larger {
+                Some((big, f)) if magnitude.is_finite() && magnitude >= 1e4 => (words, big, f),
+                _ => (words, unit, 1.0),
+            }
+        }
+        None => (last, "-", 1.0),
+    };
+    // The field's own section names what it is of (`launch` elevation, `spin` rate), but not
+    // the vehicle or a list's index.
+    if let [.., parent, _] = parts.as_slice() {
+        if parent.parse::<usize>().is_err() && *parent != "vehicle" {
+            context.push(parent.replace('_', " "));
+        }
+    }
+    context.push(words.replace('_', " "));
+    (format!("{} [{unit}]", context.join(" ")), factor)
+}
+
+/// The largest magnitude of a set of values (0 for none).
+pub fn magnitude(values: impl Iterator<Item = f64>) -> f64 {
+    values
+        .filter(|v| v.is_finite())
+        .fold(0.0, |m: f64, v| m.max(v.abs()))
+}
+
+/// Ranges widened so that the plot is to scale in a plotting area of `pixels`: one x unit
+/// `aspect` y units long.
+fn to_scale(
+    x: (f64, f64),
+    y: (f64, f64),
+    aspect: f64,
+    pixels: (f64, f64),
+) -> ((f64, f64), (f64, f64)) {
+    let (w, h) = (pixels.0.max(1.0), pixels.1.max(1.0));
+    // Length per pixel along each axis, in y units.
+    let per_x = (x.1 - x.0) * aspect / w;
+    let per_y = (y.1 - y.0) / h;
+    if per_x < per_y {
+        let half = 0.5 * per_y * w / aspect;
+        let mid = 0.5 * (x.0 + x.1);
+        ((mid - half, mid + half), y)
+    } else {
+        let half = 0.5 * per_x * h;
+        let mid = 0.5 * (y.0 + y.1);
+        (x, (mid - half, mid + half))
+    }
+}
+
+/// Pixels of a panel's margins: around the chart, under the x axis, left of the y axis, and the
+/// caption's height.
+const MARGIN_PX: u32 = 8;
+const X_LABEL_AREA_PX: u32 = 36;
+const Y_LABEL_AREA_PX: u32 = 64;
+const CAPTION_PX: u32 = 30;
+
+/// The legend beside the chart, outside its data: a strip on the right as wide as the longest
+/// label needs (at most 40 % of the panel). `None` for a single series.
+fn legend_width(area_width: u32, p: &Panel) -> Option<u32> {
+    if p.series.len() < 2 {
+        return None;
+    }
+    let longest = p.series.iter().map(|s| s.label.chars().count()).max()?;
+    Some(((longest as u32) * 7 + 44).min(area_width * 2 / 5))
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+) -> Result<(), PlotError>
+where
+    DB::ErrorType: 'static,
+{
+    let font = ("sans-serif", 13).into_font().color(&BLACK);
+    for (i, s) in p.series.iter().enumerate() {
+        let y = (CAPTION_PX + MARGIN_PX + 10) as i32 + 22 * i as i32;
+        let colour = PALETTE[s.colour % PALETTE.len()];
+        if s.scatter {
+            area.draw(&Cross::new((14, y), 5, colour.stroke_width(2)))
+                .map_err(err)?;
+        } else {
+            area.draw(&PathElement::new(
+                vec![(4, y), (24, y)],
+                colour.stroke_width(2),
+            ))
+            .map_err(err)?;
+        }
+        area.draw(&Text::new(s.label.clone(), (30, y - 7), font.clone()))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> Result<(), PlotError>
 where
     DB::ErrorType: 'static,
 {
+    let (width, height) = area.dim_in_pixel();
+    let legend = legend_width(width, p);
+    let (area, legend_area) = match legend {
+        Some(w) => {
+            let (a, b) = area.split_horizontally(width - w);
+            (a, Some(b))
+        }
+        None => (area.clone(), None),
+    };
+    if let Some(l) = &legend_area {
+        draw_legend(l, p)?;
+    }
     let xs = || p.series.iter().flat_map(|s| s.points.iter().map(|q| q.0));
     let ys = || p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1));
-    let (x0, x1) = range_of(xs().chain(p.markers.iter().map(|m| m.at.0)), p.log_x);
-    let (y0, y1) = range_of(ys().chain(p.markers.iter().map(|m| m.at.1)), false);
-    let mut builder = ChartBuilder::on(area);
+    let (mut x0, mut x1) = range_of(xs().chain(p.markers.iter().map(|m| m.at.0)), p.log_x);
+    let (mut y0, mut y1) = range_of(ys().chain(p.markers.iter().map(|m| m.at.1)), false);
+    if let (Some(aspect), false) = (p.aspect, p.log_x) {
+        let plot_w = width - legend.unwrap_or(0) - Y_LABEL_AREA_PX - 2 * MARGIN_PX;
+        let plot_h = height - CAPTION_PX - X_LABEL_AREA_PX - 2 * MARGIN_PX;
+        ((x0, x1), (y0, y1)) = to_scale(
+            (x0, x1),
+            (y0, y1),
+            aspect,
+            (f64::from(plot_w), f64::from(plot_h)),
+        );
+    }
+    let mut builder = ChartBuilder::on(&area);
     builder
         .caption(&p.title, ("sans-serif", 18))
-        .margin(8)
-        .x_label_area_size(36)
-        .y_label_area_size(64);
+        .margin(MARGIN_PX)
+        .x_label_area_size(X_LABEL_AREA_PX)
+        .y_label_area_size(Y_LABEL_AREA_PX);
     macro_rules! body {
         ($chart:expr) => {{
             let mut chart = $chart;
@@ -165,9 +331,7 @@ where
                             pts.iter()
                                 .map(|&q| Cross::new(q, 5, colour.stroke_width(2))),
                         )
-                        .map_err(err)?
-                        .label(s.label.as_str())
-                        .legend(move |(x, y)| Cross::new((x + 10, y), 5, colour.stroke_width(2)));
+                        .map_err(err)?;
                 } else {
                     // Segment by segment: a polyline drawn wide is one polygon to the bitmap
                     // backend, and where the curve runs over itself (ascent over descent) its
@@ -180,13 +344,7 @@ where
                         (ok(&w[0]) && ok(&w[1]))
                             .then(|| PathElement::new(vec![w[0], w[1]], colour.stroke_width(2)))
                     });
-                    chart
-                        .draw_series(segments)
-                        .map_err(err)?
-                        .label(s.label.as_str())
-                        .legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                        });
+                    chart.draw_series(segments).map_err(err)?;
                 }
             }
             for (i, m) in p.markers.iter().enumerate() {
@@ -210,15 +368,6 @@ where
                             + Circle::new((0, 0), 4, BLACK.filled())
                             + Text::new(m.label.clone(), (if right { -6 } else { 6 }, dy), font),
                     ))
-                    .map_err(err)?;
-            }
-            if p.series.len() > 1 {
-                chart
-                    .configure_series_labels()
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK)
-                    .label_font(("sans-serif", 13))
-                    .draw()
                     .map_err(err)?;
             }
         }};
@@ -302,6 +451,7 @@ fn panel(title: &str, x_label: &str, y_label: &str, s: Vec<Series>) -> Panel {
         series: s,
         markers: Vec::new(),
         log_x: false,
+        aspect: None,
     }
 }
 
@@ -360,6 +510,47 @@ fn ground_track(samples: &[Sample]) -> Series {
         scatter: false,
         colour: 0,
     }
+}
+
+/// The ground track to scale (a degree of longitude the cosine of the mean latitude of a
+/// degree of latitude); on a sphere (a benchmark planet) geodetic and geocentric latitude are one.
+fn ground_track_panel(flight: &Flight) -> Panel {
+    let s = &flight.tracker.samples;
+    let sphere = matches!(
+        flight.model.env.shape,
+        crate::earth::EarthShape::Sphere | crate::earth::EarthShape::SphereOf(_)
+    );
+    let mut p = panel(
+        if sphere {
+            "Ground track (a sphere: one latitude)"
+        } else {
+            "Ground track"
+        },
+        "longitude [deg]",
+        if sphere {
+            "latitude [deg]"
+        } else {
+            "geodetic latitude [deg]"
+        },
+        vec![ground_track(s)],
+    );
+    let (lo, hi) = s
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (
+                a.min(x.geodetic_latitude_deg),
+                b.max(x.geodetic_latitude_deg),
+            )
+        });
+    if lo.is_finite() {
+        p.aspect = Some((0.5 * (lo + hi)).to_radians().cos().max(0.05));
+    }
+    p
+}
+
+/// Whether any engine thrusts during the flight (an unpowered flight has no launcher figure).
+pub fn has_thrust(flight: &Flight) -> bool {
+    flight.tracker.samples.iter().any(|x| x.thrust_n > 0.0)
 }
 
 /// Whether the flight met any air (a vacuum case has no atmosphere, Mach number or drag to show).
@@ -423,12 +614,7 @@ pub fn flight_figure(name: &str, flight: &Flight) -> Figure {
                 "azimuth [deg]",
                 vec![series("azimuth", s, t, |x| x.azimuth_deg)],
             ),
-            panel(
-                "Ground track",
-                "longitude [deg]",
-                "geodetic latitude [deg]",
-                vec![ground_track(s)],
-            ),
+            ground_track_panel(flight),
             profile,
         ],
         columns: 2,
@@ -645,26 +831,31 @@ pub struct SweepPoint {
 /// panel (no objective is drawn for them: none was found).
 pub fn pareto_figure(
     title: &str,
-    x_label: &str,
-    y_label: &str,
+    x_quantity: &str,
+    y_quantity: &str,
     maximise: bool,
     points: &[SweepPoint],
 ) -> Figure {
+    let (x_label, fx) = quantity_axis(x_quantity, magnitude(points.iter().map(|p| p.swept)));
+    let (y_label, fy) = quantity_axis(
+        y_quantity,
+        magnitude(points.iter().filter_map(|p| p.objective)),
+    );
     let ok: Vec<(f64, f64)> = points
         .iter()
-        .filter_map(|p| p.objective.map(|f| (p.swept, f)))
+        .filter_map(|p| p.objective.map(|f| (fx * p.swept, fy * f)))
         .collect();
     let front: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.non_dominated)
-        .filter_map(|p| p.objective.map(|f| (p.swept, f)))
+        .filter_map(|p| p.objective.map(|f| (fx * p.swept, fy * f)))
         .collect();
     let floor = ok.iter().map(|q| q.1).fold(f64::INFINITY, f64::min);
     let floor = if floor.is_finite() { floor } else { 0.0 };
     let failed: Vec<(f64, f64)> = points
         .iter()
         .filter(|p| p.objective.is_none())
-        .map(|p| (p.swept, floor))
+        .map(|p| (fx * p.swept, floor))
         .collect();
     let best = ok
         .iter()
@@ -697,8 +888,8 @@ pub fn pareto_figure(
         title: title.to_string(),
         panels: vec![Panel {
             title: "Optimum at each swept value".into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
+            x_label,
+            y_label,
             series,
             markers: best
                 .map(|b| {
@@ -709,8 +900,68 @@ pub fn pareto_figure(
                 })
                 .unwrap_or_default(),
             log_x: false,
+            aspect: None,
         }],
         columns: 1,
         size: (1200, 800),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn axis_labels_name_the_quantity_and_its_unit() {
+        let label = |p: &str, m: f64| quantity_axis(p, m);
+        assert_eq!(
+            label("vehicle.payload_mass_kg", 4.0),
+            ("payload mass [kg]".into(), 1.0)
+        );
+        assert_eq!(
+            label("apogee_altitude_m", 1.4e5),
+            ("apogee altitude [km]".into(), 1e-3)
+        );
+        assert_eq!(
+            label("apogee_altitude_m", 9_999.0),
+            ("apogee altitude [m]".into(), 1.0)
+        );
+        assert_eq!(
+            label("launch.elevation_deg", 80.0),
+            ("launch elevation [deg]".into(), 1.0)
+        );
+        assert_eq!(
+            label("vehicle.stages.1.engines.0.burn_time_s", 30.0),
+            ("stage 2 engine 1 burn time [s]".into(), 1.0)
+        );
+        assert_eq!(
+            label("max_dynamic_pressure_pa", 2.5e5),
+            ("max dynamic pressure [kPa]".into(), 1e-3)
+        );
+        assert_eq!(
+            label("insertion.speed_m_s", 7.8e3),
+            ("insertion speed [m/s]".into(), 1.0)
+        );
+        assert_eq!(
+            label("vehicle.stages.1.six_dof.spin.rate_rpm", 120.0),
+            ("stage 2 spin rate [rpm]".into(), 1.0)
+        );
+        assert_eq!(
+            label("montecarlo.requirements_met", 0.9),
+            ("montecarlo requirements met [-]".into(), 1.0)
+        );
+    }
+
+    #[test]
+    fn a_panel_to_scale_shows_one_unit_as_long_on_both_axes() {
+        // 10 x 10 units in 400 x 200 pixels: x widens to 20 units.
+        let (x, y) = to_scale((0.0, 10.0), (0.0, 10.0), 1.0, (400.0, 200.0));
+        assert_eq!((x, y), ((-5.0, 15.0), (0.0, 10.0)));
+        // 40 x 10 units in the same pixels: y widens to 20 units.
+        let (x, y) = to_scale((0.0, 40.0), (0.0, 10.0), 1.0, (400.0, 200.0));
+        assert_eq!((x, y), ((0.0, 40.0), (-5.0, 15.0)));
+        // Degrees of longitude at 60 deg are half as long: 20 of them span 10 of latitude.
+        let (x, y) = to_scale((0.0, 20.0), (0.0, 10.0), 0.5, (200.0, 200.0));
+        assert_eq!((x, y), ((0.0, 20.0), (0.0, 10.0)));
     }
 }
