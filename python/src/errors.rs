@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 pyo3::create_exception!(
-    _ascent,
+    ascent,
     ProblemError,
     PyValueError,
     "A problem that cannot be read, typed or validated. `.errors` is a list of dicts with `path` \
@@ -18,7 +18,7 @@ pyo3::create_exception!(
      command line prints)."
 );
 pyo3::create_exception!(
-    _ascent,
+    ascent,
     RunError,
     PyRuntimeError,
     "A run that failed after its input was accepted; the message says why."
@@ -30,6 +30,15 @@ struct Entry {
     found: Option<String>,
     allowed: Option<String>,
     message: String,
+}
+
+/// The whole file's path is '' (the messages say "(top level)").
+fn top_level(path: &str) -> String {
+    if path == "(top level)" {
+        String::new()
+    } else {
+        path.to_string()
+    }
 }
 
 fn path_of(e: &PathError) -> String {
@@ -47,14 +56,14 @@ fn entries(e: &ascent::problem::ProblemError) -> Vec<Entry> {
         P::Invalid { issues, .. } => issues
             .iter()
             .map(|i| Entry {
-                path: i.path.clone(),
+                path: top_level(&i.path),
                 found: Some(i.found.clone()),
                 allowed: Some(i.allowed.clone()),
                 message: i.to_string(),
             })
             .collect(),
         P::Field { path, message, .. } => vec![Entry {
-            path: path.clone(),
+            path: top_level(path),
             found: None,
             allowed: None,
             message: format!("`{path}`: {message}"),

@@ -79,6 +79,10 @@ impl Problem {
     fn with_json(&self, py: Python<'_>, path: &str, json: &str) -> PyResult<Self> {
         let v = schema::parse_json(json, path).map_err(|e| errors::from_problem(py, &e))?;
         let mut base = self.base.clone();
+        // A field the file leaves at its default is there to be set, as `to_json` shows it.
+        if let Ok(defaults) = serde_json::to_value(&self.typed) {
+            paths::materialise(&mut base, &defaults, path);
+        }
         paths::set_or_add_value(&mut base, path, v).map_err(|source| {
             let e = schema::ProblemError::Path {
                 file: self.source.name().to_string(),
@@ -115,8 +119,8 @@ impl Problem {
     }
 
     /// The JSON as flown (the numbers set applied), as text.
-    fn to_json(&self) -> String {
-        serde_json::to_string(&self.value).unwrap_or_default()
+    fn to_json(&self) -> PyResult<String> {
+        serde_json::to_string(&self.value).map_err(|e| errors::RunError::new_err(e.to_string()))
     }
 
     /// The plausibility warnings, as (path, message) pairs.

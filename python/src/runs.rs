@@ -20,7 +20,7 @@ fn encode(e: impl std::fmt::Display) -> PyErr {
 }
 
 /// A column of the trajectory: its name, its kind (`i` 64-bit integers, `f` doubles; NaN where
-/// a value is missing) and its values as little-endian bytes.
+/// a value is missing or not finite) and its values as little-endian bytes.
 type Column = (String, char, Vec<u8>);
 
 fn column(name: &str, values: &[&Value]) -> Column {
@@ -82,7 +82,10 @@ impl Flight {
             .iter()
             .enumerate()
             .map(|(k, name)| {
-                let values: Vec<&Value> = rows.iter().filter_map(|r| r.get(k)).collect();
+                let values: Vec<&Value> = rows
+                    .iter()
+                    .map(|r| r.get(k).unwrap_or(&Value::Null))
+                    .collect();
                 let (n, kind, bytes) = column(name, &values);
                 (n, kind, PyBytes::new(py, &bytes))
             })
@@ -140,7 +143,7 @@ pub fn simulate(py: Python<'_>, problem: &Problem) -> PyResult<Flight> {
 /// The median time, in seconds, of `n` flights of `problem` as `simulate` flies them, timed
 /// inside Rust: the reference the package's overhead is measured against (its tests).
 #[pyfunction]
-pub fn _time_simulate(py: Python<'_>, problem: &Problem, n: usize) -> PyResult<f64> {
+pub fn _simulate_median_s(py: Python<'_>, problem: &Problem, n: usize) -> PyResult<f64> {
     let p = problem;
     let times = py.detach(|| {
         (0..n.max(1))
@@ -152,9 +155,9 @@ pub fn _time_simulate(py: Python<'_>, problem: &Problem, n: usize) -> PyResult<f
                     &p.value,
                     &p.overrides,
                     p.warnings.clone(),
-                );
-                let seconds = started.elapsed().as_secs_f64();
-                flown.map(|_| seconds)
+                )
+                .map(drop);
+                flown.map(|()| started.elapsed().as_secs_f64())
             })
             .collect::<Result<Vec<f64>, _>>()
     });

@@ -29,13 +29,18 @@ pub struct MonteCarlo {
 impl MonteCarlo {
     /// `samples.csv`.
     fn samples_csv<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
-        let bytes = self.record.samples_csv().map_err(command(py))?;
+        let bytes = py
+            .detach(|| self.record.samples_csv())
+            .map_err(command(py))?;
         Ok(PyBytes::new(py, &bytes))
     }
 
     /// `statistics.json`'s text.
     fn statistics_json(&self, py: Python<'_>) -> PyResult<String> {
-        text(self.record.statistics_json().map_err(command(py))?)
+        text(
+            py.detach(|| self.record.statistics_json())
+                .map_err(command(py))?,
+        )
     }
 
     /// Samples asked for, samples flown.

@@ -7,6 +7,7 @@ builds it and the wheel from the same sources.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -79,6 +80,26 @@ def test_set_numbers_as_the_command_line_sets_them_and_any_json_in_place():
     assert p.name == "renamed"
     p.set("launch.azimuth_deg", 91)
     assert p.to_dict()["launch"]["azimuth_deg"] == 91
+
+
+def test_json_set_at_a_path_replaces_the_numbers_set_under_it_and_reaches_defaults():
+    p = ascent.load(AEROBEE).set("launch.elevation_deg", 84)
+    launch = dict(p.to_dict()["launch"], elevation_deg=82.0)
+    p.set("launch", launch)
+    assert p.overrides == [] and p.to_dict()["launch"]["elevation_deg"] == 82.0
+    # `stop.orbit_floor_m` is left at its default in the file: it can be set all the same.
+    assert "orbit_floor_m" not in json.loads(AEROBEE.read_text())["stop"]
+    p.set("stop.orbit_floor_m", 50_000).set("stop.at", "apogee")
+    assert p.to_dict()["stop"]["orbit_floor_m"] == 50_000 and p.to_dict()["stop"]["at"] == "apogee"
+    with pytest.raises(ascent.ProblemError) as e:
+        p.set("launch.elevation_deg", float("nan"))
+    assert e.value.errors[0]["path"] == "launch.elevation_deg"
+    with pytest.raises(ascent.ProblemError, match="JSON"):
+        p.set("launch", {"elevation_deg": float("nan")})
+    with pytest.raises(ascent.ProblemError, match="empty path"):
+        p.set("  ", 1.0)
+    p.set("launch.azimuth_deg", np.float64(91.0)).set("name", np.str_("np"))
+    assert p.to_dict()["launch"]["azimuth_deg"] == 91 and p.name == "np"
 
 
 def test_a_refused_change_raises_with_its_path_and_leaves_the_problem_alone():
@@ -208,17 +229,21 @@ def test_montecarlo_refuses_a_bad_sample_count_and_a_problem_without_dispersions
         ascent.montecarlo(AEROBEE, samples=2, threads=0)
 
 
-def interrupt_after(seconds: float) -> threading.Timer:
-    """Ctrl-C, as the terminal sends it, to this process after `seconds`."""
+@contextlib.contextmanager
+def interrupt_after(seconds: float):
+    """Ctrl-C, as the terminal sends it, to this process after `seconds`; cancelled if the block
+    ends first (a late signal would stop the whole session)."""
     t = threading.Timer(seconds, os.kill, (os.getpid(), signal.SIGINT))
     t.start()
-    return t
+    try:
+        yield
+    finally:
+        t.cancel()
 
 
 def test_ctrl_c_stops_a_montecarlo_and_keeps_the_flights_done(tmp_path):
-    interrupt_after(1.0)
     started = time.perf_counter()
-    with pytest.raises(KeyboardInterrupt) as e:
+    with interrupt_after(1.0), pytest.raises(KeyboardInterrupt) as e:
         ascent.montecarlo(AEROBEE, samples=1_000_000, seed=1, threads=2)
     assert time.perf_counter() - started < 10.0
     assert isinstance(e.value, ascent.Interrupted)
@@ -233,26 +258,35 @@ def test_ctrl_c_stops_a_montecarlo_and_keeps_the_flights_done(tmp_path):
 
 
 def test_flights_release_the_gil():
-    """While one thread runs a Monte Carlo, another keeps running Python."""
+    """While this thread flies (a Monte Carlo, a loop of single flights), another keeps running
+    Python: its counter advances during the calls at about the rate it runs alone."""
     done = threading.Event()
-    counts = []
+    count = [0]
 
-    def count():
-        n = 0
+    def counter():
         while not done.is_set():
-            n += 1
-        counts.append(n)
+            count[0] += 1
 
-    t = threading.Thread(target=count)
+    t = threading.Thread(target=counter)
     t.start()
-    started = time.perf_counter()
-    ascent.montecarlo(AEROBEE, samples=400, seed=2, threads=1)
-    elapsed = time.perf_counter() - started
-    done.set()
-    t.join()
-    # A thread holding the GIL for the whole run would leave a few thousand iterations (one
-    # switch interval, 5 ms, per check); a free interpreter runs millions a second.
-    assert counts[0] > 100_000 * elapsed, (counts, elapsed)
+    try:
+        time.sleep(0.1)
+        n0, t0 = count[0], time.perf_counter()
+        time.sleep(0.3)
+        alone = (count[0] - n0) / (time.perf_counter() - t0)
+        p = ascent.load(AEROBEE)
+        for call in (
+            lambda: ascent.montecarlo(p, samples=300, seed=2, threads=1),
+            lambda: [ascent.simulate(p) for _ in range(100)],
+        ):
+            n0, t0 = count[0], time.perf_counter()
+            call()
+            rate = (count[0] - n0) / (time.perf_counter() - t0)
+            # Held, the GIL would leave the counter one switch interval (5 ms) per call at most.
+            assert rate > 0.25 * alone, (rate, alone)
+    finally:
+        done.set()
+        t.join()
 
 
 # --- optimise and pareto ----------------------------------------------------------------------
@@ -282,11 +316,10 @@ def test_optimise_refuses_a_bad_method_and_a_problem_without_a_section():
 
 def test_ctrl_c_stops_an_optimisation_with_its_best_point():
     p = ascent.load(AEROBEE).set("optimise.swarm.iterations", 100_000)
-    interrupt_after(0.5)
-    with pytest.raises(ascent.Interrupted) as e:
+    with interrupt_after(0.5), pytest.raises(ascent.Interrupted) as e:
         ascent.optimise(p, threads=1, method="swarm", max_evaluations=1_000_000)
     o = e.value.result
-    assert o.interrupted and o.status == "interrupted"
+    assert o.interrupted and o.status == "interrupted" and not o.success
     assert 75.0 <= o.design["launch.elevation_deg"] <= 89.0
 
 
@@ -300,31 +333,37 @@ def test_pareto_writes_what_the_command_writes(tmp_path):
     assert len(s.optima) == 3 and all(o["status"] == "converged" for o in s.optima)
 
 
-def test_a_sweep_that_changes_nothing_is_refused():
-    with pytest.raises(ascent.ProblemError):
+def test_a_sweep_of_the_only_design_variable_is_refused():
+    with pytest.raises(ascent.ProblemError) as e:
         ascent.pareto(AEROBEE, sweep="launch.elevation_deg=80:84:3")
+    assert e.value.errors[0]["path"] == "optimise.variables"
+
+
+def test_ctrl_c_stops_a_sweep_with_the_points_done(tmp_path):
+    with interrupt_after(1.0), pytest.raises(ascent.Interrupted) as e:
+        ascent.pareto(AEROBEE, sweep="vehicle.payload_mass_kg=60:140:400", threads=1)
+    s = e.value.result
+    assert s.interrupted
+    s.to_files(tmp_path)
+    assert (tmp_path / "pareto.csv").is_file()
 
 
 # --- overhead ---------------------------------------------------------------------------------
 
 
 def test_simulate_costs_at_most_a_tenth_more_than_the_flight_plus_a_tenth_of_a_millisecond():
-    """`ascent.simulate` against the same call timed inside Rust (`_ascent._time_simulate`, the
-    median of as many flights), in this process."""
+    """`ascent.simulate` against the same call timed inside Rust (`_simulate_median_s`), the two
+    interleaved in this process so that the machine's load falls on both alike."""
     p = ascent.load(AEROBEE)
     for _ in range(5):
         ascent.simulate(p)
-    rust = []
-    python = []
-    for _ in range(5):
-        rust.append(ascent._ascent._time_simulate(p._native, 20))
-        times = []
-        for _ in range(20):
-            t = time.perf_counter()
-            ascent.simulate(p)
-            times.append(time.perf_counter() - t)
-        python.append(statistics.median(times))
-    r, py = min(rust), min(python)
+    rust_s, python_s = [], []
+    for _ in range(200):
+        rust_s.append(ascent._ascent._simulate_median_s(p._native, 1))
+        t = time.perf_counter()
+        ascent.simulate(p)
+        python_s.append(time.perf_counter() - t)
+    r, py = statistics.median(rust_s), statistics.median(python_s)
     print(f"flight in Rust {r * 1e3:.3f} ms, ascent.simulate {py * 1e3:.3f} ms")
     assert py <= 1.1 * r + 1e-4, (r, py)
 

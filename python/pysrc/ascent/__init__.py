@@ -13,7 +13,8 @@ dicts of NumPy arrays.
 >>> mc = ascent.montecarlo(problem, samples=1000, seed=1)
 >>> mc.statistics["outputs"]["apogee_altitude_m"]
 
-No call holds the GIL while it flies. Ctrl-C stops a Monte Carlo, an optimisation or a sweep as it
+No call holds the GIL while it flies. Batches (Monte Carlos, optimisations, sweeps) run one at a
+time in a process: one started from another thread waits for the running one. Ctrl-C stops a Monte Carlo, an optimisation or a sweep as it
 stops the command line and raises :class:`Interrupted`, whose ``result`` holds the finished work.
 Bad input raises :class:`ProblemError`, whose ``errors`` list every JSON path, value and rule.
 """
@@ -21,6 +22,7 @@ Bad input raises :class:`ProblemError`, whose ``errors`` list every JSON path, v
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import json
 import os
@@ -82,9 +84,35 @@ class Interrupted(KeyboardInterrupt):
     verified), or the :class:`Pareto` of the points done.
     """
 
-    def __init__(self, message: str, result: Any) -> None:
+    def __init__(self, message: str, result: Any = None) -> None:
         super().__init__(message)
         self.result = result
+
+
+def _json_default(value: Any) -> Any:
+    """NumPy scalars and arrays as JSON."""
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} is not a JSON value")
+
+
+def _to_json(value: Any, path: str) -> str:
+    """A value as JSON text, or a ProblemError naming the path (NaN and infinity are not JSON)."""
+    try:
+        return json.dumps(value, allow_nan=False, default=_json_default)
+    except (TypeError, ValueError) as e:
+        err = ProblemError(f"`{path}`: found {value!r}; allowed: a JSON value ({e})")
+        err.errors = [
+            {
+                "path": path,
+                "found": repr(value),
+                "allowed": "a JSON value: finite numbers, strings, bools, None, lists, dicts",
+                "message": f"`{path}`: found {value!r}; allowed: a JSON value",
+            }
+        ]
+        raise err from None
 
 
 def _columns_table(columns: Dict[str, np.ndarray]) -> Table:
@@ -132,8 +160,12 @@ class Problem:
     (``ProblemError``) leaves the problem as it was.
     """
 
-    def __init__(self, native: "_ascent.Problem") -> None:
-        self._native = native
+    def __init__(self, problem: Union[PathLike, Mapping[str, Any], "_ascent.Problem"]) -> None:
+        """A problem from a file path or a dict (as :func:`load` reads them)."""
+        if isinstance(problem, _ascent.Problem):
+            self._native = problem
+        else:
+            self._native = load(problem, _stacklevel=3)._native
 
     @property
     def name(self) -> str:
@@ -163,12 +195,17 @@ class Problem:
         set) and recorded in the outputs as an override; any other value (a string, a list, a
         dict, a bool, None) replaces the JSON at the path.
         """
+        path = path.strip()
+        if not path:
+            err = ProblemError("set: an empty path; allowed: a dotted JSON path such as launch.elevation_deg")
+            err.errors = [{"path": "", "found": "''", "allowed": "a dotted JSON path", "message": str(err)}]
+            raise err
         if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
             value, (bool, np.bool_)
         ):
             self._native = self._native.with_number(path, float(value))
         else:
-            self._native = self._native.with_json(path, json.dumps(value))
+            self._native = self._native.with_json(path, _to_json(value, path))
         return self
 
     def to_dict(self) -> Dict[str, Any]:
@@ -188,6 +225,7 @@ def load(
     *,
     strict: bool = False,
     folder: Optional[PathLike] = None,
+    _stacklevel: int = 2,
 ) -> Problem:
     """Read a problem: a file path, a dict (its relative files read from ``folder``, default the
     working directory), or a :class:`Problem` (copied).
@@ -200,7 +238,7 @@ def load(
     elif isinstance(problem, Mapping):
         name = str(problem.get("name", "<dict>"))
         where = os.fspath(folder) if folder is not None else os.getcwd()
-        out = Problem(_ascent.Problem.from_json(json.dumps(problem), name, where))
+        out = Problem(_ascent.Problem.from_json(_to_json(problem, ""), name, where))
     else:
         out = Problem(_ascent.Problem.from_path(os.fspath(problem)))
     if out.warnings and strict:
@@ -215,12 +253,12 @@ def load(
         ]
         raise err
     for p, m in out.warnings:
-        _warnings.warn(f"{out.source}: `{p}`: {m}", AscentWarning, stacklevel=2)
+        _warnings.warn(f"{out.source}: `{p}`: {m}", AscentWarning, stacklevel=_stacklevel)
     return out
 
 
 def _problem(problem: Union[PathLike, Mapping[str, Any], Problem]) -> Problem:
-    return problem if isinstance(problem, Problem) else load(problem)
+    return problem if isinstance(problem, Problem) else load(problem, _stacklevel=4)
 
 
 class Flight:
@@ -253,15 +291,16 @@ class Flight:
         """The final state's osculating orbit (``summary["orbit"]``)."""
         return self.summary["orbit"]
 
-    @property
+    @functools.cached_property
     def events(self) -> Table:
         """One row per event (``events.csv``)."""
         return _rows_table(json.loads(self._native.events_json()))
 
-    @property
+    @functools.cached_property
     def trajectory(self) -> Table:
         """One row per output interval and per event (``trajectory.csv``'s columns, bit for
-        bit): a DataFrame, or a dict of NumPy arrays without pandas."""
+        bit; a value that is not finite is NaN): a DataFrame, or a dict of NumPy arrays without
+        pandas."""
         cols: Dict[str, np.ndarray] = {}
         for name, kind, data in self._native.trajectory_columns():
             dtype = "<i8" if kind == "i" else "<f8"
@@ -292,7 +331,7 @@ class MonteCarlo:
         self.interrupted = interrupted
         self._statistics: Optional[Dict[str, Any]] = None
 
-    @property
+    @functools.cached_property
     def samples(self) -> Table:
         """One row per sample: its dispersed inputs, status, outputs and impact points."""
         return _csv_table(self._native.samples_csv())
@@ -343,6 +382,9 @@ class Optimum:
         self._native = native
         self.interrupted = interrupted
         self.record: Dict[str, Any] = json.loads(native.optimum_json())
+        if interrupted:
+            # Stopped during the verification, the record may still read as verified.
+            self.record["verified"] = False
         self._flight: Optional[Flight] = None
 
     @property
@@ -358,8 +400,8 @@ class Optimum:
 
     @property
     def success(self) -> bool:
-        """Converged and verified (the command line's exit code 0)."""
-        return self._native.success
+        """Converged and verified (the command line's exit code 0); never after Ctrl-C."""
+        return self._native.success and not self.interrupted
 
     @property
     def design(self) -> Dict[str, float]:
@@ -371,7 +413,7 @@ class Optimum:
         """The objective's value at the optimum."""
         return self.record["objective"]["value"]
 
-    @property
+    @functools.cached_property
     def history(self) -> Table:
         """One row per SQP iterate (``history.csv``)."""
         return _csv_table(self._native.history_csv())
@@ -422,7 +464,7 @@ class Pareto:
         self._native = native
         self.interrupted = interrupted
 
-    @property
+    @functools.cached_property
     def points(self) -> Table:
         """One row per point (``pareto.csv``): the objective and design only where it verified."""
         return _csv_table(self._native.points_csv())
