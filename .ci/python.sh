@@ -14,8 +14,15 @@ cargo build --release --bin ascent
 ASCENT_BIN="$PWD/target/release/ascent" "$venv/bin/python" -m pytest python/tests -q
 # The oldest Python the package supports, where the machine has it (pyenv's 3.9): the same wheel
 # (abi3) and tests, with the pandas and NumPy that Python gets.
-old="$(command -v python3.9 || true)"
-if [ -n "$old" ] && "$old" -c 'import venv' 2>/dev/null; then
+old=""
+for candidate in "$(command -v python3.9 || true)" "$(pyenv root 2>/dev/null || echo /nonexistent)"/versions/3.9*/bin/python3; do
+    if [ -n "$candidate" ] && [ -x "$candidate" ] && "$candidate" -c 'import venv' 2>/dev/null; then
+        old="$candidate"
+        break
+    fi
+done
+if [ -n "$old" ]; then
+    echo "python.sh: the tests again on $("$old" --version)"
     venv39="$(mktemp -d)/venv39"
     "$old" -m venv "$venv39"
     "$venv39/bin/pip" install --quiet --disable-pip-version-check numpy pandas pytest matplotlib

@@ -170,6 +170,22 @@ pub fn set_number(root: &mut Value, path: &str, value: f64) -> Result<(), PathEr
     Ok(())
 }
 
+/// The object that holds the last part of `path` (`None`: there is none), and that part.
+fn holder<'a, 'p>(
+    root: &'a mut Value,
+    path: &'p str,
+) -> (Option<&'a mut serde_json::Map<String, Value>>, &'p str) {
+    let (parent, last) = match path.rsplit_once('.') {
+        Some((p, l)) => (Some(p), l),
+        None => (None, path),
+    };
+    let target = match parent {
+        Some(p) => root.pointer_mut(&pointer(p)),
+        None => Some(root),
+    };
+    (target.and_then(Value::as_object_mut), last)
+}
+
 /// As [`set_number`], but a missing last part under an existing object is added (a field left at
 /// its default in the file, such as `stop.coast_orbits`). Returns whether it was added; the typed
 /// reading that follows rejects a key the format does not know.
@@ -177,15 +193,8 @@ pub fn set_or_add_number(root: &mut Value, path: &str, value: f64) -> Result<boo
     match set_number(root, path, value) {
         Ok(()) => Ok(false),
         Err(e @ PathError::Missing { .. }) => {
-            let (parent, last) = match path.rsplit_once('.') {
-                Some((p, l)) => (Some(p), l),
-                None => (None, path),
-            };
-            let target = match parent {
-                Some(p) => root.pointer_mut(&pointer(p)),
-                None => Some(&mut *root),
-            };
-            match target.and_then(Value::as_object_mut) {
+            let (holder, last) = holder(root, path);
+            match holder {
                 Some(obj) if !obj.contains_key(last) => {
                     obj.insert(
                         last.to_string(),
@@ -212,16 +221,9 @@ pub fn set_or_add_value(root: &mut Value, path: &str, value: Value) -> Result<bo
         return Ok(false);
     }
     let e = missing(root, path);
-    let (parent, last) = match path.rsplit_once('.') {
-        Some((p, l)) => (Some(p), l),
-        None => (None, path),
-    };
-    let target = match parent {
-        Some(p) => root.pointer_mut(&pointer(p)),
-        None => Some(&mut *root),
-    };
-    match target.and_then(Value::as_object_mut) {
+    match holder(root, path).0 {
         Some(obj) => {
+            let last = path.rsplit_once('.').map_or(path, |(_, l)| l);
             obj.insert(last.to_string(), value);
             Ok(true)
         }
