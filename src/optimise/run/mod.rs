@@ -460,6 +460,13 @@ fn status_of(
             "{}; but the optimum does not agree with its re-flight 100 times tighter",
             r.reason
         )
+    } else if status == RunStatus::Interrupted && r.status != SqpStatus::Interrupted {
+        // Ctrl-C stops the flights under way, and the SQP may then fail on them: the cause is
+        // the interrupt.
+        format!(
+            "interrupted by Ctrl-C (the SQP, its flights stopped, then said: {})",
+            r.reason
+        )
     } else {
         r.reason.clone()
     };
