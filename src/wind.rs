@@ -234,6 +234,22 @@ mod tests {
         assert_eq!(w.at(150_000.0), (0.0, 0.0));
     }
 
+    /// `with_scale` replaces the profile's own factor (a cargo-mutants survivor).
+    #[test]
+    fn a_profile_rescaled_blows_in_proportion() {
+        let w = WindProfile::table(&[0.0, 1000.0, 5000.0], &[5.0, 10.0, 20.0], &[90.0; 3], 2.0);
+        let (one, three) = (w.with_scale(1.0), w.with_scale(3.0));
+        for h in [0.0, 700.0, 5000.0] {
+            let (e1, n1) = one.at(h);
+            let (e3, n3) = three.at(h);
+            assert!(
+                (e3 - 3.0 * e1).abs() < 1e-12 && (n3 - 3.0 * n1).abs() < 1e-12,
+                "{h}"
+            );
+            assert!((w.at(h).0 - 2.0 * e1).abs() < 1e-12, "{h}");
+        }
+    }
+
     #[test]
     fn a_csv_profile_reads_its_columns_in_any_order_and_names_bad_lines() {
         let t = "# sounding\nfrom_deg,altitude_m,speed_m_s\n270,0,3\n280,500,6\n";

@@ -68,4 +68,22 @@ mod tests {
         let ideal = s.density_kg_m3 * AIR_GAS_CONSTANT_J_KG_K * s.temperature_k;
         assert!((s.pressure_pa - ideal).abs() < 1e-12 * ideal);
     }
+
+    /// The isothermal column's speed of sound in closed form: a = sqrt(gamma R T) with
+    /// T = g0 H / R is sqrt(gamma g0 H), at every altitude (a cargo-mutants survivor).
+    #[test]
+    fn the_speed_of_sound_is_the_isothermal_columns() {
+        let a = Exponential {
+            density_kg_m3: 1.225,
+            scale_height_m: 7200.0,
+        };
+        let expected = (GAMMA * STANDARD_GRAVITY_M_S2 * 7200.0).sqrt();
+        for h in [0.0, 10_000.0, 80_000.0] {
+            let c = a.at(h).speed_of_sound_m_s;
+            assert!(
+                (c - expected).abs() < 1e-12 * expected,
+                "{h}: {c} {expected}"
+            );
+        }
+    }
 }
